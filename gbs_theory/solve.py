@@ -1,0 +1,239 @@
+"""Exact, batched solution of finite MDPs for many rewards at once.
+
+``q_values`` returns the optimal state-action values ``Q*_k`` of eq. (1) for a batch of
+``K`` rewards, and ``optimal_action_sets`` turns them into the greedy sets
+``A_k(x) = argmax_a Q_k(x, a)`` with an explicit tie tolerance (``../shared/theory.md``,
+Section 1). Everything downstream (hypotheses, cells, neighbourhoods, c*) is built on
+these sets, so ties are never broken by ``argmax``.
+"""
+
+import numbers
+import warnings
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from ._validation import check_array, check_finite, check_scalar, fail
+from .errors import ConvergenceWarning
+from .mdp import FiniteMDP
+
+__all__ = ["q_values", "bellman_residual", "optimal_action_sets", "as_state_action_rewards"]
+
+
+
+def as_state_action_rewards(mdp, rewards, owner="q_values"):
+    """Validate ``rewards`` against ``mdp`` and return a ``(K, X, A)`` float64 view.
+
+    Parameters
+    ----------
+    mdp : FiniteMDP
+    rewards : array_like of shape (K, X) or (K, X, A)
+        State rewards ``r[k, x]`` (received in ``x`` whatever the action) or state-action
+        rewards ``r[k, x, a]``.
+
+    Returns
+    -------
+    ndarray of shape (K, X, A)
+        A read-only broadcast view for state rewards, a copy otherwise.
+    """
+    if not isinstance(mdp, FiniteMDP):
+        fail("mdp", owner, "be a FiniteMDP", f"an object of type {type(mdp).__name__}")
+    r = check_array(rewards, "rewards", owner, ndim=(2, 3))
+    X, A = mdp.n_states, mdp.n_actions
+    if r.shape[0] == 0:
+        fail("rewards", owner, "hold at least one reward (K >= 1)", f"shape {r.shape}")
+    want = (r.shape[0], X) if r.ndim == 2 else (r.shape[0], X, A)
+    if r.shape != want:
+        fail("rewards", owner, f"have shape (K, {X}) or (K, {X}, {A}) for this MDP", f"shape {r.shape}")
+    check_finite(r, "rewards", owner)
+    if r.ndim == 2:
+        return np.broadcast_to(r[:, :, None], (r.shape[0], X, A))
+    return r
+
+
+def q_values(mdp, rewards, *, rtol=1e-12, max_iter=10_000):
+    """Optimal Q-values of ``mdp`` under each of ``K`` rewards (eq. 1).
+
+    Method: policy iteration with exact policy evaluation, batched over rewards. Value
+    iteration alone is never exact and needs ``log(tol) / log(gamma)`` sweeps (about 700
+    at ``gamma = 0.95``); policy iteration stops after a handful of improvements, and with
+    an exact evaluation its answer is exact up to rounding.
+
+    * Deterministic MDPs (``mdp.next_state`` set): the policy graph is a functional graph,
+      evaluated exactly in ``O(X)`` per reward (each tail is unrolled into its cycle, whose
+      value has a closed form), in a compiled kernel parallel over rewards.
+    * Stochastic MDPs: a few value-iteration sweeps give a near-optimal starting policy,
+      then each policy is evaluated by solving ``(I - gamma P_pi) V = r_pi`` (LU, dense or
+      sparse), once per distinct policy in the batch.
+
+    An action is switched only when it improves on the current one by more than
+    ``tau_k = rtol * max|r_k| / (1 - gamma)``, which guarantees termination despite ties.
+
+    Parameters
+    ----------
+    mdp : FiniteMDP
+    rewards : array_like of shape (K, X) or (K, X, A)
+        State rewards or state-action rewards; see :func:`as_state_action_rewards`.
+    rtol : float, default 1e-12
+        Relative improvement threshold of policy iteration.
+    max_iter : int, default 10000
+        Maximum number of policy-improvement rounds.
+
+    Returns
+    -------
+    Q : ndarray of shape (K, X, A), float64
+        ``Q[k, x, a] = r_k(x, a) + gamma * sum_y P[a, x, y] V_k(y)``.
+
+    Notes
+    -----
+    Accuracy. At termination, for every reward ``k``, the Bellman residual of the returned
+    values satisfies ``||T Q_k - Q_k||_inf <= gamma * tau_k`` (plus rounding), hence
+    ``||Q_k - Q*_k||_inf <= gamma * tau_k / (1 - gamma)``: with the default ``rtol`` and
+    ``gamma = 0.95`` this is about ``4e-10`` times ``max|r_k|``, far below the default tie
+    tolerance of :func:`optimal_action_sets`. :func:`bellman_residual` measures it.
+
+    Warns
+    -----
+    ConvergenceWarning
+        If ``max_iter`` rounds did not reach a stable policy.
+    """
+    R = as_state_action_rewards(mdp, rewards)
+    rtol = check_scalar(rtol, "rtol", "q_values", low=0.0)
+    max_iter = check_scalar(max_iter, "max_iter", "q_values", kind=numbers.Integral, low=1)
+    gamma = mdp.gamma
+    tau = rtol * np.abs(R).reshape(R.shape[0], -1).max(axis=1) / (1.0 - gamma)
+    if mdp.is_deterministic:
+        from ._kernels import policy_iteration_deterministic
+
+        Q = np.empty(R.shape)
+        iters = np.zeros(R.shape[0], dtype=np.int64)
+        policy_iteration_deterministic(mdp.next_state, R, gamma, tau, max_iter, Q, iters)
+        converged = iters >= 0
+    else:
+        Q, converged = _policy_iteration_stochastic(mdp, R, tau, max_iter)
+    if not converged.all():
+        warnings.warn(f"q_values: policy iteration did not stabilise within max_iter={max_iter} rounds "
+                      f"for {int((~converged).sum())} of {R.shape[0]} rewards; increase max_iter.",
+                      ConvergenceWarning, stacklevel=2)
+    return Q
+
+
+def bellman_residual(mdp, rewards, Q):
+    """Bellman optimality residual ``||r + gamma P max_a Q - Q||_inf`` per reward.
+
+    Parameters
+    ----------
+    mdp : FiniteMDP
+    rewards : array_like of shape (K, X) or (K, X, A)
+    Q : array_like of shape (K, X, A)
+
+    Returns
+    -------
+    ndarray of shape (K,)
+    """
+    R = as_state_action_rewards(mdp, rewards, owner="bellman_residual")
+    Q = check_array(Q, "Q", "bellman_residual", shape=R.shape)
+    TQ = R + mdp.gamma * _expected_next(mdp, Q.max(axis=2))
+    return np.abs(TQ - Q).reshape(Q.shape[0], -1).max(axis=1)
+
+
+def optimal_action_sets(Q, *, atol=1e-9, rtol=1e-9):
+    """Greedy action sets ``A_k(x) = argmax_a Q_k(x, a)`` with an explicit tie tolerance.
+
+    An action is optimal when ``Q[k, x, a] >= max_b Q[k, x, b] - (atol + rtol * s_k)``,
+    with ``s_k = max_{x, a} |Q[k, x, a]|`` the scale of reward ``k``'s values, so that the
+    tolerance is the same for every state of one reward (a relative tolerance per state
+    would make ties depend on the values' offset).
+
+    Parameters
+    ----------
+    Q : array_like of shape (K, X, A) or (X, A)
+    atol, rtol : float
+        Absolute and relative tie tolerances.
+
+    Returns
+    -------
+    ndarray of bool, same shape as ``Q``
+        Never has an empty set: the maximiser is always optimal.
+    """
+    Q = check_array(Q, "Q", "optimal_action_sets", ndim=(2, 3))
+    check_finite(Q, "Q", "optimal_action_sets")
+    atol = check_scalar(atol, "atol", "optimal_action_sets", low=0.0)
+    rtol = check_scalar(rtol, "rtol", "optimal_action_sets", low=0.0)
+    if Q.shape[-1] == 0 or Q.shape[-2] == 0:
+        fail("Q", "optimal_action_sets", "have at least one state and one action", f"shape {Q.shape}")
+    Qk = Q if Q.ndim == 3 else Q[None]
+    scale = np.abs(Qk).reshape(Qk.shape[0], -1).max(axis=1)[:, None, None]
+    best = Qk.max(axis=2, keepdims=True)
+    sets = Qk >= best - (atol + rtol * scale)
+    return sets if Q.ndim == 3 else sets[0]
+
+
+def _expected_next(mdp, V):
+    """``E[V(y) | x, a]`` for a batch ``V`` of shape (K, X); returns (K, X, A)."""
+    if mdp.is_deterministic:
+        return np.take(V, mdp.next_state, axis=1)
+    K, X, A = V.shape[0], mdp.n_states, mdp.n_actions
+    out = np.empty((K, X, A))
+    for a in range(A):
+        Pa = mdp.P[a]
+        out[:, :, a] = (Pa @ V.T).T
+    return out
+
+
+def _policy_iteration_stochastic(mdp, R, tau, max_iter):
+    K, X, A = R.shape
+    gamma = mdp.gamma
+    V = R.max(axis=2)
+    for _ in range(_warm_start_sweeps(gamma)):
+        V = (R + gamma * _expected_next(mdp, V)).max(axis=2)
+    policy = (R + gamma * _expected_next(mdp, V)).argmax(axis=2)
+    converged = np.zeros(K, dtype=bool)
+    active = np.arange(K)
+    for _ in range(max_iter):
+        V[active] = _evaluate_policies(mdp, R[active], policy[active])
+        Q = R[active] + gamma * _expected_next(mdp, V[active])
+        current = np.take_along_axis(Q, policy[active][:, :, None], axis=2)[:, :, 0]
+        improve = Q.max(axis=2) > current + tau[active][:, None]
+        changed = improve.any(axis=1)
+        new_policy = np.where(improve, Q.argmax(axis=2), policy[active])
+        policy[active] = new_policy
+        converged[active[~changed]] = True
+        active = active[changed]
+        if active.size == 0:
+            break
+    return R + gamma * _expected_next(mdp, V), converged
+
+
+def _warm_start_sweeps(gamma):
+    # Enough sweeps that gamma**n < 1e-2: the greedy policy is then near optimal and
+    # exact policy iteration needs few rounds; more sweeps cost more than they save.
+    return 0 if gamma == 0 else int(np.ceil(np.log(1e-2) / np.log(gamma)))
+
+
+def _evaluate_policies(mdp, R, policy):
+    """Exact values ``V = (I - gamma P_pi)^{-1} r_pi`` of a batch of policies; (K, X)."""
+    K, X, _ = R.shape
+    r_pi = np.take_along_axis(R, policy[:, :, None], axis=2)[:, :, 0]
+    distinct, inverse = np.unique(policy, axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    V = np.empty((K, X))
+    for j, pi in enumerate(distinct):
+        members = np.flatnonzero(inverse == j)
+        V[members] = _solve_policy(mdp, pi, r_pi[members].T).T
+    return V
+
+
+def _solve_policy(mdp, pi, rhs):
+    X = mdp.n_states
+    rows = np.arange(X)
+    if mdp.is_sparse:
+        P_pi = sp.csr_array((X, X))
+        for a in range(mdp.n_actions):
+            mask = sp.diags_array((pi == a).astype(float))
+            P_pi = P_pi + mask @ mdp.P[a]
+        lhs = sp.eye_array(X, format="csc") - mdp.gamma * sp.csc_array(P_pi)
+        return spla.splu(lhs).solve(rhs)
+    P_pi = mdp.P[pi, rows, :]
+    return np.linalg.solve(np.eye(X) - mdp.gamma * P_pi, rhs)
