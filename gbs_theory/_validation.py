@@ -95,7 +95,7 @@ def check_finite(a, name, owner):
     if bad.any():
         where = tuple(int(i) for i in np.argwhere(bad)[0])
         fail(name, owner, "contain only finite values (no NaN or inf)",
-             f"{a[where]!r} at index {where} ({int(bad.sum())} non-finite entries)")
+             f"{a[where].item()!r} at index {where} ({int(bad.sum())} non-finite entries)")
     return a
 
 
@@ -110,10 +110,10 @@ def check_probability_vector(p, name, owner, *, size=None, atol=1e-9):
         fail(name, owner, "be non-empty", "an empty array")
     if (p < 0).any():
         i = int(np.argmin(p))
-        fail(name, owner, "have non-negative entries", f"{p[i]!r} at index {i}")
+        fail(name, owner, "have non-negative entries", f"{float(p[i])!r} at index {i}")
     total = p.sum()
     if abs(total - 1.0) > atol:
-        fail(name, owner, f"sum to 1 (within atol={atol})", f"a sum of {total!r}")
+        fail(name, owner, f"sum to 1 (within atol={atol})", f"a sum of {float(total)!r}")
     return p / total
 
 

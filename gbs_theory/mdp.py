@@ -188,13 +188,13 @@ def _clean_sparse(P):
 def _check_stochastic_dense(P, atol):
     if (P < 0).any():
         a, x, y = (int(i) for i in np.argwhere(P < 0)[0])
-        fail("P", _OWNER, "have non-negative entries", f"P[{a}, {x}, {y}] = {P[a, x, y]!r}")
+        fail("P", _OWNER, "have non-negative entries", f"P[{a}, {x}, {y}] = {float(P[a, x, y])!r}")
     sums = P.sum(axis=2)
     bad = np.abs(sums - 1.0) > atol
     if bad.any():
         a, x = (int(i) for i in np.argwhere(bad)[0])
         fail("P", _OWNER, f"have rows summing to 1 (within atol={atol}); normalise each P[a, x, :]",
-             f"sum(P[{a}, {x}, :]) = {sums[a, x]!r}")
+             f"sum(P[{a}, {x}, :]) = {float(sums[a, x])!r}")
 
 
 def _check_stochastic_sparse(mats, atol):
@@ -203,13 +203,13 @@ def _check_stochastic_sparse(mats, atol):
             coo = m.tocoo()
             j = int(np.argmax(coo.data < 0))
             fail("P", _OWNER, "have non-negative entries",
-                 f"P[{a}][{int(coo.row[j])}, {int(coo.col[j])}] = {coo.data[j]!r}")
+                 f"P[{a}][{int(coo.row[j])}, {int(coo.col[j])}] = {float(coo.data[j])!r}")
         sums = np.asarray(m.sum(axis=1)).ravel()
         bad = np.abs(sums - 1.0) > atol
         if bad.any():
             x = int(np.argmax(bad))
             fail("P", _OWNER, f"have rows summing to 1 (within atol={atol}); normalise each P[a][x, :]",
-                 f"sum(P[{a}][{x}, :]) = {sums[x]!r}")
+                 f"sum(P[{a}][{x}, :]) = {float(sums[x])!r}")
 
 
 def _deterministic_successors_dense(P):

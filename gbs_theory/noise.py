@@ -30,7 +30,7 @@ def _as_probability(value, name, owner):
     a = check_array(value, name, owner, ndim=(0, 1))
     check_finite(a, name, owner)
     if ((a < 0) | (a > 1)).any():
-        fail(name, owner, "lie in [0, 1]", repr(a.min() if (a < 0).any() else a.max()))
+        fail(name, owner, "lie in [0, 1]", repr(float(a.min() if (a < 0).any() else a.max())))
     if a.ndim == 0:
         return float(a)
     a = a.copy()
@@ -99,14 +99,14 @@ class NoiseModel:
                     fail(f"gamma_{which}, beta_{which}", owner,
                          f"satisfy gamma + (m - 1) * beta = 1 with m = {m} (eq. 6); use "
                          f"NoiseModel.per_action(beta, n_actions) or model='aggregated' (eq. 10)",
-                         f"gamma + (m - 1) * beta = {np.max(total)!r}")
+                         f"gamma + (m - 1) * beta = {float(np.max(total))!r}")
         else:
             for g, b, which in ((gs, bs, "star"), (gh, bh, "hat")):
                 total = np.asarray(g) + np.asarray(b)
                 if np.any(np.abs(total - 1) > self.atol):
                     fail(f"gamma_{which}, beta_{which}", owner,
                          "satisfy gamma + beta = 1 in the aggregated model (eq. 10)",
-                         f"gamma + beta = {np.max(total)!r}")
+                         f"gamma + beta = {float(np.max(total))!r}")
 
     @classmethod
     def per_action(cls, beta_star, n_actions, beta_hat=None):
