@@ -77,7 +77,7 @@ def check_array(x, name, owner, *, ndim=None, dtype=np.float64, shape=None):
             fail(name, owner, f"have {' or '.join(map(str, allowed))} dimensions", f"shape {a.shape}")
     if shape is not None:
         if a.ndim != len(shape) or any(s is not None and s != t for s, t in zip(shape, a.shape)):
-            want = "(" + ", ".join("any" if s is None else str(s) for s in shape) + ")"
+            want = "(" + ", ".join("any" if s is None else str(s) for s in shape) + (",)" if len(shape) == 1 else ")")
             fail(name, owner, f"have shape {want}", f"shape {a.shape}")
     return a
 

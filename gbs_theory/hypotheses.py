@@ -89,12 +89,7 @@ class HypothesisSpace:
         if arr.dtype != np.bool_:
             fail("sets", owner, "be a boolean array", f"dtype {arr.dtype}")
         _check_rank3(arr, "sets", owner)
-        empty = ~arr.any(axis=2)
-        if empty.any():
-            k, x = (int(i) for i in np.argwhere(empty)[0])
-            fail("sets", owner, "have at least one optimal action for every (k, x)",
-                 f"an empty set at (k={k}, x={x})")
-        return cls._build(arr, prior, owner)
+        return cls._build(arr, prior, owner, "sets")
 
     @classmethod
     def from_signs(cls, signs, prior=None):
@@ -107,8 +102,8 @@ class HypothesisSpace:
         _check_rank3(arr, "signs", owner)
         if not np.isin(arr, (-1, 1)).all():
             bad = tuple(int(i) for i in np.argwhere(~np.isin(arr, (-1, 1)))[0])
-            fail("signs", owner, "contain only -1 and +1", f"{arr[bad]!r} at index {bad}")
-        return cls.from_optimal_sets(arr == 1, prior)
+            fail("signs", owner, "contain only -1 and +1", f"{arr[bad].item()!r} at index {bad}")
+        return cls._build(arr == 1, prior, owner, "signs")
 
     @classmethod
     def from_mdp(cls, mdp, rewards, prior=None, *, atol=1e-9, rtol=1e-9):
@@ -130,8 +125,12 @@ class HypothesisSpace:
         return cls.from_optimal_sets(sets, prior)
 
     @classmethod
-    def _build(cls, sets, prior, owner):
+    def _build(cls, sets, prior, owner, name):
         K_in, X, A = sets.shape
+        empty = ~sets.any(axis=2)
+        if empty.any():
+            k, x = (int(i) for i in np.argwhere(empty)[0])
+            fail(name, owner, "have at least one optimal action for every (k, x)", f"an empty set at (k={k}, x={x})")
         if prior is not None:
             prior = check_probability_vector(prior, "prior", owner, size=K_in)
         first_h, hyp_of_input = _rows_first_appearance(sets.reshape(K_in, X * A))
