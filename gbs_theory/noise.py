@@ -15,11 +15,13 @@ Noise values are scalars or arrays indexed by cell (the unit a learner queries);
 paper's statements use constant noise, and so does every default here.
 """
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import check_array, check_finite, fail
+from ._validation import check_array, check_finite, check_index, check_scalar, fail
+from .errors import AssumptionViolationError
 
 __all__ = ["NoiseModel"]
 
@@ -87,6 +89,10 @@ class NoiseModel:
         object.__setattr__(self, "beta_star", bs)
         object.__setattr__(self, "gamma_hat", gh)
         object.__setattr__(self, "beta_hat", bh)
+        shapes = {np.shape(v) for v in (gs, bs, gh, bh) if np.ndim(v) == 1}
+        if len(shapes) > 1:
+            fail("gamma_star, beta_star, gamma_hat, beta_hat", owner,
+                 "be scalars or arrays of one common shape (N,), indexed by cell", f"shapes {sorted(shapes)}")
         if self.model == "per_action":
             if self.n_actions is None or isinstance(self.n_actions, bool) or int(self.n_actions) != self.n_actions \
                     or self.n_actions < 2:
@@ -134,12 +140,83 @@ class NoiseModel:
     @property
     def is_exact(self):
         """Whether the learner's estimates equal the true values (``betahat = beta*``)."""
-        return bool(np.array_equal(self.beta_hat, self.beta_star) and np.array_equal(self.gamma_hat, self.gamma_star))
+        return bool(np.all(np.equal(self.beta_hat, self.beta_star)) and np.all(np.equal(self.gamma_hat, self.gamma_star)))
+
+    @property
+    def n_cells(self):
+        """``N`` when some value is given per cell, ``None`` when all four are scalars."""
+        lengths = [np.size(v) for v in (self.gamma_star, self.beta_star, self.gamma_hat, self.beta_hat)
+                   if np.ndim(v) == 1]
+        return lengths[0] if lengths else None
 
     def at(self, cell):
-        """The four values ``(gamma_star, beta_star, gamma_hat, beta_hat)`` at ``cell``, as floats."""
+        """The four values ``(gamma_star, beta_star, gamma_hat, beta_hat)`` at ``cell``, as floats.
+
+        ``cell`` may be ``None`` when every value is a scalar (constant noise).
+        """
+        n = self.n_cells
+        if n is None:
+            if cell is not None:
+                check_scalar(cell, "cell", "NoiseModel.at", kind=numbers.Integral, low=0)
+        elif cell is None:
+            fail("cell", "NoiseModel.at", f"be a cell index in 0..{n - 1} for noise given per cell", "None")
+        else:
+            cell = check_index(cell, "cell", "NoiseModel.at", n)
         return tuple(float(v if np.ndim(v) == 0 else v[cell])
                      for v in (self.gamma_star, self.beta_star, self.gamma_hat, self.beta_hat))
+
+    def answer_probabilities(self, optimal, cell=None):
+        """The expert's answer distribution in a cell whose true optimal set is ``optimal``.
+
+        Per-action model (eq. 2): ``gamma*`` on the optimal action and ``beta*`` on each
+        other one; this is a distribution only under Assumption 1 (one optimal action).
+        Aggregated model (eq. 10): total mass ``gamma*`` on the optimal set and ``beta*`` on
+        the rest, each spread uniformly over its actions (the paper does not say how the
+        mass is shared; this is our choice). When every action is optimal the answer is
+        optimal whatever the noise, uniform over the actions.
+
+        Parameters
+        ----------
+        optimal : array_like of bool, shape (A,)
+            ``A*(x)`` as a mask, with at least one true entry.
+        cell : int, optional
+            The cell, required when the noise is given per cell.
+
+        Returns
+        -------
+        ndarray of float64, shape (A,)
+            ``P[a_t = a | x_t in cell]``, summing to 1.
+
+        Raises
+        ------
+        InvalidInputError
+            If ``optimal`` is not a non-empty boolean mask of length ``n_actions`` (when set).
+        AssumptionViolationError
+            Per-action model with several optimal actions (eq. 2 is then not a distribution).
+        """
+        owner = "NoiseModel.answer_probabilities"
+        mask = np.asarray(optimal)
+        if mask.dtype != np.bool_ or mask.ndim != 1:
+            fail("optimal", owner, "be a boolean mask of shape (A,)", _describe(mask))
+        if self.n_actions is not None and mask.size != self.n_actions:
+            fail("optimal", owner, f"have length n_actions = {self.n_actions}", f"length {mask.size}")
+        n_opt = int(mask.sum())
+        if n_opt == 0:
+            fail("optimal", owner, "contain at least one optimal action", "an all-false mask")
+        gamma_star, beta_star, _, _ = self.at(cell)
+        if self.model == "per_action":
+            if n_opt != 1:
+                raise AssumptionViolationError(
+                    f"The per-action noise of eq. (2) with gamma + (m - 1) beta = 1 needs one optimal action "
+                    f"(Assumption 1); got {n_opt} optimal actions. Use model='aggregated' (eq. 10).")
+            return np.where(mask, gamma_star, beta_star)
+        if n_opt == mask.size:
+            return np.full(mask.size, 1.0 / mask.size)
+        return np.where(mask, gamma_star / n_opt, beta_star / (mask.size - n_opt))
+
+
+def _describe(a):
+    return f"an array of shape {a.shape} and dtype {a.dtype}"
 
 
 def _scalar_or(a):
