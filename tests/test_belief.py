@@ -1,0 +1,155 @@
+"""Belief and Beliefs: eqs. (6), (10), (11), W and A*, log-space stability, one implementation for both."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gbs_theory import AssumptionWarning, InvalidInputError
+from gbs_theory.belief import Belief, Beliefs, action_mass, weighted_prediction
+from gbs_theory.domains import chain_world
+from gbs_theory.hypotheses import HypothesisSpace
+from gbs_theory.noise import NoiseModel
+
+from .strategies import hypothesis_spaces, seeds
+
+
+def _space(optimal_sets, prior=None):
+    """A space from per-hypothesis lists of optimal-action sets, one per cell (states = cells)."""
+    K, X = len(optimal_sets), len(optimal_sets[0])
+    A = 1 + max(a for h in optimal_sets for s in h for a in s)
+    sets = np.zeros((K, X, A), dtype=bool)
+    for k, h in enumerate(optimal_sets):
+        for x, s in enumerate(h):
+            sets[k, x, list(s)] = True
+    return HypothesisSpace.from_optimal_sets(sets, prior)
+
+
+def test_eq6_on_the_chain_by_hand():
+    p = chain_world(8, true_boundary=3)
+    b = Belief(p.hypotheses).update(2, 1, p.noise)
+    # "right" at state 2 is optimal for boundaries 3..7 (5 of 7): weights 0.9 and 0.1, Z = 5 * 0.9 + 2 * 0.1.
+    expected = np.array([0.1, 0.1, 0.9, 0.9, 0.9, 0.9, 0.9]) / 4.7
+    np.testing.assert_allclose(b.probabilities, expected, rtol=1e-12)
+    assert b.map_hypothesis() == 2
+    np.testing.assert_allclose(Belief(p.hypotheses).probabilities, np.full(7, 1 / 7))
+
+
+def test_weighted_prediction_and_ties_by_hand():
+    hs = _space([[{0}, {0}], [{1}, {0}], [{0}, {2}]], prior=[0.5, 0.3, 0.2])
+    b = Belief(hs)
+    # cell 0: delta = (0.7, 0.3, 0), f = 2 delta - 1 = (0.4, -0.4, -1); cell 1: delta = (0.8, 0, 0.2).
+    np.testing.assert_allclose(b.action_mass(), [[0.7, 0.3, 0.0], [0.8, 0.0, 0.2]], atol=1e-15)
+    np.testing.assert_allclose(b.weighted_prediction(), [0.4, 0.6], atol=1e-15)
+    np.testing.assert_array_equal(b.predicted_actions(), [[True, False, False], [True, False, False]])
+    tied = Belief(hs, [0.5, 0.5, 0.0])
+    np.testing.assert_array_equal(tied.predicted_actions()[0], [True, True, False])
+    assert tied.map_hypothesis() == 0
+
+
+def test_eq10_with_several_optimal_actions_by_hand():
+    hs = _space([[{0, 1}, {0}], [{1}, {1}], [{2}, {2}]])
+    noise = NoiseModel.aggregated(gamma_star=0.8, n_actions=3)
+    b = Belief(hs).update(0, 1, noise)
+    np.testing.assert_allclose(b.probabilities, [4 / 9, 4 / 9, 1 / 9], rtol=1e-12)
+    with pytest.warns(AssumptionWarning, match="Assumption 1"):
+        Belief(hs).update(0, 1, NoiseModel.per_action(beta_star=0.1, n_actions=3))
+
+
+def test_eq11_favours_the_nearest_reward():
+    hs = _space([[{0}], [{1}]])
+    b = Belief(hs, rewards=[[0.0], [1.0]]).update_reward(0, 0.2, sigma_hat=0.5)
+    # log-likelihoods -(0.2 - 0)^2 / 0.5 = -0.08 and -(0.2 - 1)^2 / 0.5 = -1.28.
+    np.testing.assert_allclose(b.probabilities[0], 1 / (1 + np.exp(-1.2)), rtol=1e-12)
+    assert b.map_hypothesis() == 0
+
+
+def test_noiseless_answers_rule_out_and_contradictions_are_refused():
+    p = chain_world(6, true_boundary=2)
+    exact = NoiseModel.per_action(beta_star=0.0, n_actions=2)
+    b = Belief(p.hypotheses).update(3, 0, exact)
+    np.testing.assert_allclose(b.probabilities, [1 / 3, 1 / 3, 1 / 3, 0, 0])
+    with pytest.raises(InvalidInputError, match="every hypothesis rules out"):
+        b.update(0, 0, exact)
+
+
+@settings(max_examples=15)
+@given(hs=hypothesis_spaces(assumption1=True), seed=seeds, beta=st.floats(0.01, 0.3))
+def test_normalised_and_finite_after_thousands_of_updates(hs, seed, beta):
+    rng = np.random.default_rng(seed)
+    m = hs.n_actions
+    noise = NoiseModel.per_action(beta_star=min(beta, 0.9 / m), n_actions=m)
+    T, steps = 4, 3000
+    b = Beliefs.from_prior(hs, T)
+    for _ in range(steps):
+        b = b.update(rng.integers(hs.n_cells, size=T), rng.integers(m, size=T), noise)
+    assert np.isfinite(b.probabilities).all() and not np.isnan(b.log_probabilities).any()
+    np.testing.assert_allclose(b.probabilities.sum(axis=1), 1.0, rtol=1e-12)
+    assert (b.log_probabilities <= 0).all()
+
+
+@given(hs=hypothesis_spaces(), seed=seeds)
+def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, seed):
+    rng = np.random.default_rng(seed)
+    noise = NoiseModel.aggregated(gamma_star=0.7, n_actions=hs.n_actions)
+    cells = rng.integers(hs.n_cells, size=(6, 3))
+    actions = rng.integers(hs.n_actions, size=(6, 3))
+    batch = Beliefs.from_prior(hs, 3)
+    for c, a in zip(cells, actions):
+        batch = batch.update(c, a, noise)
+    for t in range(3):
+        single = Belief(hs)
+        for c, a in zip(cells[::-1, t], actions[::-1, t]):
+            single = single.update(int(c), int(a), noise)
+        np.testing.assert_allclose(single.probabilities, batch.probabilities[t], rtol=1e-9, atol=1e-300)
+        np.testing.assert_allclose(single.weighted_prediction(),
+                                   weighted_prediction(batch.action_mass(np.float64))[t], atol=1e-12)
+
+
+@given(hs=hypothesis_spaces(), seed=seeds)
+def test_float32_product_agrees_with_float64_within_the_tie_tolerance(hs, seed):
+    p = np.random.default_rng(seed).dirichlet(np.ones(hs.n_hypotheses), size=3)
+    d32 = action_mass(hs, p, np.float32)
+    d64 = action_mass(hs, p, np.float64)
+    assert np.abs(d32 - d64).max() < 1e-6
+    # delta as defined by eq. (14), directly from the signs
+    np.testing.assert_allclose(d64, np.einsum("tk,kia->tia", p, (hs.signs > 0).astype(float)), atol=1e-12)
+    # f = sum_h p(h) h(x, a) = 2 delta - 1
+    np.testing.assert_allclose(weighted_prediction(d64), np.einsum("tk,kia->tia", p, hs.signs).max(axis=2),
+                               atol=1e-12)
+
+
+_HS = _space([[{0}, {1}], [{1}, {1}]])
+_NOISE = NoiseModel.per_action(beta_star=0.1, n_actions=2)
+BAD = [
+    ("cell-out-of-range", lambda: Belief(_HS).update(2, 0, _NOISE), "'cell' parameter of Belief.update"),
+    ("negative-cell", lambda: Belief(_HS).update(-1, 0, _NOISE), "'cell' parameter of Belief.update"),
+    ("float-cell", lambda: Belief(_HS).update(1.0, 0, _NOISE), "'cell' parameter of Belief.update must be a"),
+    ("action-out-of-range", lambda: Belief(_HS).update(0, 2, _NOISE), "'action' parameter of Belief.update"),
+    ("noise-not-a-model", lambda: Belief(_HS).update(0, 0, 0.1), "'noise' parameter of Beliefs.update must "
+                                                                 "be a NoiseModel"),
+    ("noise-wrong-actions", lambda: Belief(_HS).update(0, 0, NoiseModel.per_action(0.1, 3)),
+     "must have n_actions = 2"),
+    ("noise-wrong-cells", lambda: Belief(_HS).update(0, 0, NoiseModel.per_action([0.1, 0.1, 0.1], 2)),
+     "per cell \\(length 2\\)"),
+    ("probabilities-not-summing", lambda: Belief(_HS, [0.5, 0.6]), "'probabilities' parameter of Belief must "
+                                                                   "sum to 1"),
+    ("probabilities-negative", lambda: Belief(_HS, [1.5, -0.5]), "non-negative"),
+    ("probabilities-wrong-size", lambda: Belief(_HS, [1.0]), "have shape \\(2,\\)"),
+    ("not-a-space", lambda: Belief("H"), "'hs' parameter of Belief must be a HypothesisSpace"),
+    ("reward-without-rewards", lambda: Belief(_HS).update_reward(0, 1.0, 1.0), "'rewards' parameter"),
+    ("rewards-wrong-shape", lambda: Belief(_HS, rewards=[[0.0, 1.0]]), "'rewards' parameter of Belief must "
+                                                                      "have shape \\(2, 2\\)"),
+    ("sigma-hat-zero", lambda: Belief(_HS, rewards=np.zeros((2, 2))).update_reward(0, 1.0, 0.0),
+     "'sigma_hat' parameter of Beliefs.update_reward must satisfy 0.0 < sigma_hat"),
+    ("reward-value-nan", lambda: Belief(_HS, rewards=np.zeros((2, 2))).update_reward(0, np.nan, 1.0),
+     "'value' parameter of Belief.update_reward must be finite"),
+    ("batch-wrong-length", lambda: Beliefs.from_prior(_HS, 2).update([0], [0], _NOISE),
+     "'cells' parameter of Beliefs.update must be 2 integer"),
+]
+
+
+@pytest.mark.parametrize("call, message", [b[1:] for b in BAD], ids=[b[0] for b in BAD])
+def test_bad_inputs(call, message):
+    with pytest.raises(InvalidInputError, match=message):
+        call()
