@@ -1,0 +1,407 @@
+"""Exact evaluation of the paper's quantities on tiny instances, in rational arithmetic.
+
+Every function here works on plain Python numbers, so the same code runs on
+:class:`fractions.Fraction` (exact; ties decided exactly, so rounding can never make a
+counterexample) and on ``float`` (fast, for the search; ties within ``tol``). Witnesses
+are always recomputed with Fractions before they are reported.
+
+Definitions follow ``../shared/theory.md``: ``f(p, i, a) = sum_h p(h) h(i, a)`` (eq. 14),
+``W(p, i) = max_a f``, ``A*(p, i) = argmax_a f`` (a set), the update of eqs. (6)/(10)
+``p'(h) ∝ p(h) gammahat^[h(i,a)=1] betahat^[h(i,a)=-1]``, ``C_t = (1 - p_t(h*)) / p_t(h*)``.
+
+The expert (eq. 2) answers, in cell ``i``: in the ``per_action`` model, each action of
+``A*(i)`` with ``gamma*`` and each other with ``beta*``; in the ``aggregated`` model
+(eq. 10) some action of ``A*(i)`` with total probability ``gamma*`` and some other with
+``beta*``, uniformly within each group (the paper leaves the split open; when every
+action is optimal the answer is uniform).
+"""
+
+from dataclasses import dataclass, replace
+from fractions import Fraction
+
+import numpy as np
+from scipy.optimize import linprog
+
+from gbs_theory.errors import SolverError
+
+__all__ = ["Instance", "FLOAT_TOL", "scores", "weighted_prediction", "predicted_sets", "answer_probs",
+           "posterior", "odds", "expected_next", "one_step_ratio", "epsilon_closed_form", "epsilon_eq9",
+           "neighbour_counts", "neighborliness", "query_options", "run_distribution", "error_probability",
+           "map_is_wrong", "GameValue",
+           "game_value", "coherence_exact", "nowak_exact", "rational"]
+
+FLOAT_TOL = 1e-12
+RULES = ("alg1_printed", "alg1_repaired", "alg2", "alg3")
+
+
+def rational(x, max_denominator=10**6):
+    """``x`` as a Fraction (floats through ``limit_denominator``)."""
+    if isinstance(x, Fraction):
+        return x
+    if isinstance(x, (int, np.integer)):
+        return Fraction(int(x))
+    if isinstance(x, str):
+        return Fraction(x)
+    return Fraction(float(x)).limit_denominator(max_denominator)
+
+
+@dataclass(frozen=True)
+class Instance:
+    """A tiny hypothesis space with a prior, a true hypothesis and a constant noise model.
+
+    Attributes
+    ----------
+    signs : tuple, shape (K, N, A)
+        ``signs[k][i][a] = h_k([x]_i, a)`` in {-1, +1}.
+    prior : tuple of K numbers
+        ``p_0`` (Fractions for exact work, floats for the search).
+    true : int
+        Index of h*.
+    gamma_star, beta_star, gamma_hat, beta_hat : number
+        Noise values, constant over cells.
+    model : {"per_action", "aggregated"}
+        The expert's model (update (6) or (10)); the learner's update is the same formula.
+    """
+
+    signs: tuple
+    prior: tuple
+    true: int
+    gamma_star: object
+    beta_star: object
+    gamma_hat: object
+    beta_hat: object
+    model: str = "per_action"
+
+    @property
+    def K(self):
+        return len(self.signs)
+
+    @property
+    def N(self):
+        return len(self.signs[0])
+
+    @property
+    def A(self):
+        return len(self.signs[0][0])
+
+    @property
+    def tol(self):
+        """Tie tolerance: 0 for exact numbers, :data:`FLOAT_TOL` for floats."""
+        return FLOAT_TOL if isinstance(self.prior[0], float) else 0
+
+    def as_float(self):
+        return replace(self, prior=tuple(float(v) for v in self.prior),
+                       **{n: float(getattr(self, n)) for n in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")})
+
+    def as_exact(self):
+        return replace(self, prior=tuple(rational(v) for v in self.prior),
+                       **{n: rational(getattr(self, n)) for n in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")})
+
+    def with_prior(self, prior):
+        return replace(self, prior=tuple(prior))
+
+    def to_json(self):
+        return {"signs": [[list(row) for row in h] for h in self.signs], "prior": [str(v) for v in self.as_exact().prior],
+                "true": self.true, "model": self.model,
+                **{n: str(rational(getattr(self, n))) for n in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")}}
+
+    @classmethod
+    def from_json(cls, d):
+        return cls(signs=tuple(tuple(tuple(int(v) for v in row) for row in h) for h in d["signs"]),
+                   prior=tuple(Fraction(v) for v in d["prior"]), true=int(d["true"]), model=d["model"],
+                   **{n: Fraction(d[n]) for n in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")})
+
+    @classmethod
+    def from_arrays(cls, signs, prior, true, noise, model="per_action"):
+        """From an int array (K, N, A), a prior, ``true`` and ``(gamma*, beta*, gammahat, betahat)``."""
+        s = tuple(tuple(tuple(int(v) for v in row) for row in h) for h in np.asarray(signs))
+        return cls(signs=s, prior=tuple(prior), true=int(true), gamma_star=noise[0], beta_star=noise[1],
+                   gamma_hat=noise[2], beta_hat=noise[3], model=model)
+
+
+def scores(inst, p):
+    """``f[i][a] = sum_h p(h) h(i, a)`` (eq. 14), shape (N, A)."""
+    return [[sum(p[k] * inst.signs[k][i][a] for k in range(inst.K)) for a in range(inst.A)] for i in range(inst.N)]
+
+
+def weighted_prediction(f):
+    """``W(p, i) = max_a f[i][a]``, length N."""
+    return [max(row) for row in f]
+
+
+def predicted_sets(f, tol=0):
+    """``A*(p, i) = argmax_a f[i][a]`` as frozensets (ties within ``tol``)."""
+    return [frozenset(a for a, v in enumerate(row) if v >= max(row) - tol) for row in f]
+
+
+def answer_probs(inst, i):
+    """The expert's answer distribution in cell ``i``, length A (see module docstring)."""
+    star = [inst.signs[inst.true][i][a] > 0 for a in range(inst.A)]
+    n_opt = sum(star)
+    if inst.model == "per_action":
+        return [inst.gamma_star if s else inst.beta_star for s in star]
+    if n_opt == inst.A:
+        return [(Fraction(1) if inst.tol == 0 else 1.0) / inst.A] * inst.A
+    return [inst.gamma_star / n_opt if s else inst.beta_star / (inst.A - n_opt) for s in star]
+
+
+def posterior(inst, p, i, a):
+    """Update (6)/(10) of ``p`` after answer ``a`` in cell ``i``."""
+    w = [p[k] * (inst.gamma_hat if inst.signs[k][i][a] > 0 else inst.beta_hat) for k in range(inst.K)]
+    z = sum(w)
+    return tuple(v / z for v in w)
+
+
+def odds(p, true):
+    """``C = (1 - p(h*)) / p(h*)`` (Lemma 2)."""
+    return (1 - p[true]) / p[true]
+
+
+def expected_next(inst, p, i, fn=None):
+    """``E[fn(p_{t+1}) | F_t, x_{t+1} = i]``, enumerating the expert's answers; ``fn`` defaults to C."""
+    fn = fn or (lambda q: odds(q, inst.true))
+    return sum(pa * fn(posterior(inst, p, i, a)) for a, pa in enumerate(answer_probs(inst, i)) if pa != 0)
+
+
+def one_step_ratio(inst, p, option):
+    """``E[C_{t+1} | F_t] / C_t`` for a query distribution ``option`` = ((cell, prob), ...)."""
+    return sum(q * expected_next(inst, p, i) for i, q in option) / odds(p, inst.true)
+
+
+def epsilon_eq9(gs, bs, gh, bh):
+    """Eq. (9): ``gamma*(gammahat - betahat)/gammahat + beta*(betahat - gammahat)/betahat``."""
+    return gs * (gh - bh) / gh + bs * (bh - gh) / bh
+
+
+def epsilon_closed_form(bs, bh, gh):
+    """Claim 2's closed form ``(gammahat - betahat)(betahat - beta*)/(gammahat betahat)``."""
+    return (gh - bh) * (bh - bs) / (gh * bh)
+
+
+def neighbour_counts(signs):
+    """``d[i][j]`` = number of hypotheses whose optimal set differs between cells i and j (Definition 1)."""
+    K, N = len(signs), len(signs[0])
+    return [[sum(signs[k][i] != signs[k][j] for k in range(K)) for j in range(N)] for i in range(N)]
+
+
+def _connected(N, adjacent):
+    seen, stack = {0}, [0]
+    while stack:
+        i = stack.pop()
+        for j in range(N):
+            if j not in seen and adjacent(i, j):
+                seen.add(j)
+                stack.append(j)
+    return len(seen) == N
+
+
+def neighborliness(signs):
+    """The smallest k for which (X, H) is k-neighborly (Definition 2)."""
+    d = neighbour_counts(signs)
+    N = len(d)
+    return next(k for k in range(len(signs) + 1) if _connected(N, lambda i, j: d[i][j] <= k))
+
+
+def query_options(inst, p, rule, c_star=None, c_hat=None, counts=None):
+    """Every query distribution Algorithm 1, 2 or 3 may use at belief ``p``.
+
+    The paper leaves open which 1-neighbour pair to use and how to break ties in
+    ``argmin W``; each admissible choice is one option.
+
+    Parameters
+    ----------
+    rule : {"alg1_printed", "alg1_repaired", "alg2", "alg3"}
+        Algorithm 1 with its pair test ``W > c_t`` as printed or ``W > c*`` (claim 6),
+        Algorithm 2, or Algorithm 3 (threshold ``c_hat``).
+    counts : list of lists, optional
+        :func:`neighbour_counts` of the space (recomputed when None).
+
+    Returns
+    -------
+    list of tuples ((cell, prob), ...)
+        An empty list when Algorithm 3 stops (``c_t >= c_hat``).
+    """
+    tol = inst.tol
+    f = scores(inst, p)
+    w = weighted_prediction(f)
+    c_t = min(w)
+    argmin = [((i, 1),) for i in range(inst.N) if w[i] <= c_t + tol]
+    if rule == "alg3":
+        return argmin if c_t < c_hat - tol else []
+    if rule == "alg2":
+        return argmin
+    threshold = c_t if rule == "alg1_printed" else c_star
+    sets = predicted_sets(f, tol)
+    d = counts or neighbour_counts(inst.signs)
+    half = Fraction(1, 2) if tol == 0 else 0.5
+    pairs = [((i, half), (j, half)) for i in range(inst.N) for j in range(i + 1, inst.N)
+             if d[i][j] <= 1 and w[i] > threshold + tol and w[j] > threshold + tol and sets[i] != sets[j]]
+    return pairs or argmin
+
+
+def _agree(inst, i, a):
+    return tuple(int(inst.signs[k][i][a] > 0) for k in range(inst.K))
+
+
+def _belief_of(inst, key):
+    """Posterior with agreement counts ``key`` (update (6)/(10) with constant noise)."""
+    r = inst.gamma_hat / inst.beta_hat
+    w = [inst.prior[k] * r ** n for k, n in enumerate(key)]
+    z = sum(w)
+    return tuple(v / z for v in w)
+
+
+def run_distribution(inst, rule, horizon, *, c_star=None, c_hat=None, tie="uniform", track=None):
+    """Exact distribution of the learner's state over answer sequences, t = 0 .. horizon.
+
+    A posterior under constant noise depends only on the number of agreements of each
+    hypothesis with the answers, so sequences with the same counts (shifted to min 0)
+    merge; the recursion is exact dynamic programming over answer sequences.
+
+    Parameters
+    ----------
+    inst : Instance
+        ``beta_hat > 0``.
+    rule : str
+        See :func:`query_options`.
+    tie : {"uniform", "first"}
+        How the algorithm chooses among its admissible options: uniformly at random, or
+        the first (lowest cells).
+    track : callable, optional
+        ``track(p) -> bool``; the state then also records whether ``track`` held at every
+        step before t (used by Corollaries 2-3).
+
+    Yields
+    ------
+    dict
+        ``{(key, stopped, tracked_so_far): probability}`` at each t (``key`` gives the
+        posterior through the prior).
+    """
+    counts = neighbour_counts(inst.signs)
+    one = Fraction(1) if inst.tol == 0 else 1.0
+    start = ((0,) * inst.K, False, True)
+    dist = {start: one}
+    answers = [[(a, pa, _agree(inst, i, a)) for a, pa in enumerate(answer_probs(inst, i)) if pa != 0]
+               for i in range(inst.N)]
+    yield dist
+    for _ in range(horizon):
+        new = {}
+        for (key, stopped, ok), mass in dist.items():
+            p = _belief_of(inst, key)
+            ok_next = ok and (track is None or bool(track(p)))
+            options = [] if stopped else query_options(inst, p, rule, c_star=c_star, c_hat=c_hat, counts=counts)
+            if not options:
+                state = (key, True, ok_next)
+                new[state] = new.get(state, 0) + mass
+                continue
+            chosen = options if tie == "uniform" else options[:1]
+            for option in chosen:
+                for i, q in option:
+                    for a, pa, agree in answers[i]:
+                        nk = tuple(n + g for n, g in zip(key, agree))
+                        low = min(nk)
+                        state = (tuple(n - low for n in nk), False, ok_next)
+                        new[state] = new.get(state, 0) + mass * pa * q / len(chosen)
+        dist = new
+        yield dist
+
+
+def error_probability(inst, dist, event=None):
+    """``P[event]`` under a distribution from :func:`run_distribution`.
+
+    ``event(p, stopped, tracked) -> bool``; by default ``h_t != h*`` where a tie for the
+    maximum counts as an error (the bound must hold whatever the tie rule).
+    """
+    event = event or (lambda p, stopped, ok: map_is_wrong(p, inst.true, inst.tol))
+    total = 0
+    for (key, stopped, ok), mass in dist.items():
+        if event(_belief_of(inst, key), stopped, ok):
+            total += mass
+    return total
+
+
+def map_is_wrong(p, true, tol=0):
+    """Whether h* is not the unique maximiser of ``p`` (ties count as errors)."""
+    return any(v >= p[true] - tol for k, v in enumerate(p) if k != true)
+
+
+@dataclass(frozen=True)
+class GameValue:
+    """Certified bounds on ``v = min_mu max_r (M mu)_r`` from a rational primal/dual pair.
+
+    ``upper = max_r (M mu)_r`` for the distribution ``mu`` over columns and
+    ``lower = min_c (q^T M)_c`` for the distribution ``q`` over rows, so
+    ``lower <= v <= upper`` exactly (minimax theorem).
+    """
+
+    lower: Fraction
+    upper: Fraction
+    mu: tuple
+    q: tuple
+
+    @property
+    def exact(self):
+        return self.lower == self.upper
+
+
+def _rational_simplex(x, max_denominator):
+    r = [max(Fraction(float(v)).limit_denominator(max_denominator), Fraction(0)) for v in x]
+    s = sum(r)
+    return tuple(v / s for v in r)
+
+
+def game_value(M):
+    """Certify the value of the zero-sum game ``min_mu max_r (M mu)_r`` (rows r, columns c).
+
+    Solves the LP with HiGHS, then rounds the primal and dual solutions to rationals and
+    recomputes both bounds exactly (the solver's answer is never trusted as such).
+
+    Parameters
+    ----------
+    M : list of lists of int or Fraction, shape (R, C)
+
+    Raises
+    ------
+    SolverError
+        If the LP solver fails.
+    """
+    A = np.array([[float(v) for v in row] for row in M])
+    R, C = A.shape
+    # variables (mu_1..mu_C, v): minimise v s.t. A mu - v <= 0, sum mu = 1, mu >= 0
+    res = linprog(np.r_[np.zeros(C), 1.0], A_ub=np.c_[A, -np.ones(R)], b_ub=np.zeros(R),
+                  A_eq=np.r_[np.ones(C), 0.0][None, :], b_eq=[1.0],
+                  bounds=[(0, None)] * C + [(None, None)], method="highs")
+    if res.status != 0:
+        raise SolverError(f"The coherence LP failed: {res.message}")
+    best = None
+    for D in (10**2, 10**4, 10**6):
+        mu = _rational_simplex(res.x[:C], D)
+        q = _rational_simplex(-res.ineqlin.marginals, D)
+        upper = max(sum(Fraction(M[r][c]) * mu[c] for c in range(C)) for r in range(R))
+        lower = min(sum(q[r] * Fraction(M[r][c]) for r in range(R)) for c in range(C))
+        if best is None or upper - lower < best.upper - best.lower:
+            best = GameValue(lower, upper, mu, q)
+        if lower == upper:
+            break
+    return best
+
+
+def coherence_exact(signs):
+    """Certified ``c_a`` for every action and ``c* = max_a c_a`` (Lemma 1).
+
+    Returns
+    -------
+    per_action : list of GameValue
+    c_star : (Fraction, Fraction)
+        ``(lower, upper)`` bounds on c*.
+    """
+    K, N, A = len(signs), len(signs[0]), len(signs[0][0])
+    per_action = [game_value([[signs[k][i][a] for i in range(N)] for k in range(K)]) for a in range(A)]
+    return per_action, (max(g.lower for g in per_action), max(g.upper for g in per_action))
+
+
+def nowak_exact(signs, action=1):
+    """Certified Nowak coherence ``min_mu max_h |sum_i h(i, action) mu_i|`` (two actions)."""
+    K, N = len(signs), len(signs[0])
+    rows = [[s * signs[k][i][action] for i in range(N)] for k in range(K) for s in (1, -1)]
+    return game_value(rows)

@@ -1,0 +1,141 @@
+"""Random tiny instances with rational data, for the random search and for hypothesis shrinking.
+
+Sign tables go through :class:`gbs_theory.hypotheses.HypothesisSpace` so that every
+instance is canonical (duplicate hypotheses merged, the coarsest partition into cells).
+Priors and noise values are rationals with small denominators, so the float search and
+the exact re-verification evaluate the same instance.
+
+Noise regions (``m = |A|``, per-action model, ``gammahat = 1 - (m - 1) betahat``):
+
+* ``"printed"``: condition (7) as printed, ``beta* <= betahat``, up to ``1/(m - 1)``;
+* ``"repaired"``: ``beta* <= betahat <= 1/m`` (claim 3);
+* ``"strict"``: ``beta* < betahat < 1/m`` (Theorem 2 with a positive epsilon);
+* ``"exact"``: ``betahat = beta*`` (claim 4);
+* ``"below"``: ``betahat < beta*``;
+* ``"above"``: ``1/m < betahat <= 1/(m - 1)``.
+
+For the aggregated model (eq. 10) the same regions apply with ``m = 2`` (answers are
+only "in A*" or not).
+"""
+
+from fractions import Fraction
+
+import numpy as np
+from hypothesis import assume, strategies as st
+
+from gbs_theory.hypotheses import HypothesisSpace
+from gbs_theory.noise import NoiseModel
+
+from .exact import Instance
+
+__all__ = ["REGIONS", "DENOMINATOR", "canonical_signs", "random_signs", "random_prior", "noise_values",
+           "random_instance", "instances", "to_space", "to_noise"]
+
+REGIONS = ("printed", "repaired", "strict", "exact", "below", "above")
+DENOMINATOR = 60
+
+
+def canonical_signs(signs):
+    """The merged table of ``HypothesisSpace.from_signs`` as nested tuples, shape (K, N, A)."""
+    return tuple(tuple(tuple(int(v) for v in row) for row in h) for h in HypothesisSpace.from_signs(signs).signs)
+
+
+def random_signs(rng, *, K=(2, 5), N=(2, 4), A=(2, 3), assumption1=True):
+    """A random canonical table with ``K`` hypotheses (>= 2 after merging), in the given ranges."""
+    while True:
+        k, n, m = (int(rng.integers(lo, hi + 1)) for lo, hi in (K, N, A))
+        best = rng.integers(0, m, size=(k, n))
+        sets = np.zeros((k, n, m), dtype=bool)
+        np.put_along_axis(sets, best[:, :, None], True, axis=2)
+        if not assumption1:
+            sets |= rng.random((k, n, m)) < 0.3
+        signs = canonical_signs(np.where(sets, 1, -1))
+        if len(signs) >= 2:
+            return signs
+
+
+def random_prior(rng, K, kind="random"):
+    """A rational prior: ``"uniform"``, ``"random"`` (weights 1..9) or ``"skewed"`` (tiny mass somewhere)."""
+    if kind == "uniform":
+        return tuple(Fraction(1, K) for _ in range(K))
+    w = [Fraction(int(v)) for v in rng.integers(1, 10, size=K)]
+    if kind == "skewed":
+        w[int(rng.integers(K))] = Fraction(1, 10 ** int(rng.integers(2, 7)))
+    s = sum(w)
+    return tuple(v / s for v in w)
+
+
+def noise_values(bs, bh, m, model="per_action"):
+    """``(gamma*, beta*, gammahat, betahat)`` from the two betas."""
+    mm = m if model == "per_action" else 2
+    return (1 - (mm - 1) * bs, bs, 1 - (mm - 1) * bh, bh)
+
+
+def _region_betas(rng, region, m):
+    """Draw ``(beta*, betahat)`` as multiples of 1/DENOMINATOR in ``region``."""
+    D = DENOMINATOR
+    top = D // m                       # betahat = 1/m
+    cap = D // (m - 1)                 # betahat = 1/(m-1), gammahat = 0
+    draw = lambda lo, hi: int(rng.integers(lo, hi + 1))  # noqa: E731
+    if region == "below":
+        bs = draw(2, top - 1)
+        return Fraction(bs, D), Fraction(draw(1, bs - 1), D)
+    bs = draw(0, top - 2)
+    if region == "exact":
+        bh = max(bs, 1)
+        return Fraction(bh, D), Fraction(bh, D)
+    lo, hi = {"printed": (bs, cap - 1), "repaired": (bs, top), "strict": (bs + 1, top - 1),
+              "above": (top + 1, cap - 1)}[region]
+    return Fraction(bs, D), Fraction(draw(max(lo, 1), hi), D)
+
+
+def random_instance(rng, *, region="repaired", prior="random", model="per_action", **sign_kwargs):
+    """A random :class:`Instance` with rational prior and noise in ``region``."""
+    signs = random_signs(rng, **sign_kwargs)
+    K, m = len(signs), len(signs[0][0])
+    bs, bh = _region_betas(rng, region, m if model == "per_action" else 2)
+    return Instance(signs=signs, prior=random_prior(rng, K, prior), true=int(rng.integers(K)),
+                    **dict(zip(("gamma_star", "beta_star", "gamma_hat", "beta_hat"),
+                               noise_values(bs, bh, m, model))), model=model)
+
+
+@st.composite
+def instances(draw, *, region="repaired", model="per_action", assumption1=True, max_K=4, max_N=4,
+              max_A=3, min_A=2, prior="random"):
+    """Hypothesis strategy of instances (shrinks toward few hypotheses, cells and actions)."""
+    seed = draw(st.integers(0, 2**32 - 1))
+    K = draw(st.integers(2, max_K))
+    N = draw(st.integers(1, max_N))
+    A = draw(st.integers(min_A, max_A))
+    best = draw(st.lists(st.lists(st.integers(0, A - 1), min_size=N, max_size=N), min_size=K, max_size=K))
+    sets = np.zeros((K, N, A), dtype=bool)
+    np.put_along_axis(sets, np.array(best)[:, :, None], True, axis=2)
+    if not assumption1:
+        extra = draw(st.lists(st.booleans(), min_size=K * N * A, max_size=K * N * A))
+        sets |= np.array(extra).reshape(K, N, A)
+    signs = canonical_signs(np.where(sets, 1, -1))
+    assume(len(signs) >= 2)
+    k = len(signs)
+    if prior == "uniform":
+        p = tuple(Fraction(1, k) for _ in range(k))
+    else:
+        w = draw(st.lists(st.integers(1, 9), min_size=k, max_size=k))
+        p = tuple(Fraction(v, sum(w)) for v in w)
+    bs, bh = _region_betas(np.random.default_rng(seed), region, A if model == "per_action" else 2)
+    return Instance(signs=signs, prior=p, true=draw(st.integers(0, k - 1)),
+                    **dict(zip(("gamma_star", "beta_star", "gamma_hat", "beta_hat"), noise_values(bs, bh, A, model))),
+                    model=model)
+
+
+def to_space(signs, prior=None):
+    """The library's :class:`HypothesisSpace` of a canonical table (one state per cell)."""
+    return HypothesisSpace.from_signs(np.array(signs, dtype=np.int8),
+                                      None if prior is None else [float(v) for v in prior])
+
+
+def to_noise(inst):
+    """The library's :class:`NoiseModel` of an instance."""
+    if inst.model == "per_action":
+        return NoiseModel.per_action(beta_star=float(inst.beta_star), n_actions=inst.A, beta_hat=float(inst.beta_hat))
+    return NoiseModel.aggregated(gamma_star=float(inst.gamma_star), gamma_hat=float(inst.gamma_hat),
+                                 n_actions=inst.A)

@@ -1,0 +1,175 @@
+"""Lemma 1, and the step of its proof (Appendix A.1) questioned by claim 1.
+
+For random tiny spaces (with and without Assumption 1, m = 2..4) the coherence c* is
+certified in rationals (:func:`~proofs_check.exact.coherence_exact`), the space's
+neighborliness k is computed exactly, and for several beliefs p the two alternatives of
+the lemma are decided exactly:
+
+1. some cell has ``W(p, [x]_i) <= c*``;
+2. some k-neighbour cells have ``W > c*`` on both and different ``A*(p, .)``.
+
+When (1) fails, the proof asserts the existence of (P1) cells i, j and an action a with
+``f(i, a) > c*`` and ``f(j, a) < -c*``, then (P2) of such a pair among k-neighbours. Both
+are tested and their failures recorded with the kind of space (Assumption 1 or not, the
+sign of c*, m).
+"""
+
+from fractions import Fraction
+
+from gbs_theory._rng import as_generator
+
+from . import library
+from .exact import Instance, coherence_exact, neighbour_counts, neighborliness, predicted_sets, scores, \
+    weighted_prediction
+from .instances import random_prior, random_signs, to_space
+from .result import CheckResult, verdict_of
+from .search import Clock
+from .witness import evaluator, make_witness
+
+__all__ = ["check", "lemma1_margin", "proof_step_pairs"]
+
+STATEMENT = ("Lemma 1: if (X, H) is k-neighborly then for every p over H either some cell has W(p, [x]_i) <= c*, or "
+             "some k-neighbour cells X_i, X_j have W(p, [x]_i) > c*, W(p, [x]_j) > c* and A*(p, [x]_i) != "
+             "A*(p, [x]_j).")
+
+
+def lemma1_margin(signs, p, c_star, k):
+    """Exact margin of Lemma 1: ``max(c* - min W, max over qualifying pairs of min(W_i, W_j) - c*)``.
+
+    Non-negative when one of the alternatives holds; negative when both fail.
+    """
+    inst = Instance(signs, p, 0, 0, 0, 0, 0)
+    f = scores(inst, p)
+    w = weighted_prediction(f)
+    sets = predicted_sets(f)
+    d = neighbour_counts(signs)
+    pair = [min(w[i], w[j]) - c_star for i in range(len(w)) for j in range(i + 1, len(w))
+            if d[i][j] <= k and sets[i] != sets[j]]
+    return max([c_star - min(w)] + pair)
+
+
+def proof_step_pairs(signs, p, c_star, k):
+    """The triples (i, j, a) of the proof's step: k-neighbours with ``f(i, a) > c*`` and ``f(j, a) < -c*``.
+
+    Returns ``(count, same)``: how many there are, and how many of them have
+    ``A*(p, [x]_i) = A*(p, [x]_j)`` (for which the proof's "which implies A* differ" fails).
+    """
+    inst = Instance(signs, p, 0, 0, 0, 0, 0)
+    f = scores(inst, p)
+    sets = predicted_sets(f)
+    d = neighbour_counts(signs)
+    N, A = len(f), len(f[0])
+    triples = [(i, j) for i in range(N) for j in range(N) for a in range(A)
+               if i != j and f[i][a] > c_star and f[j][a] < -c_star and d[i][j] <= k]
+    return len(triples), sum(sets[i] == sets[j] for i, j in triples)
+
+
+def _data(signs, p, c_star, k):
+    return {"signs": [[list(r) for r in h] for h in signs], "prior": [str(v) for v in p], "c_star": str(c_star),
+            "k": k}
+
+
+def _parse(data):
+    signs = tuple(tuple(tuple(r) for r in h) for h in data["signs"])
+    return signs, tuple(Fraction(v) for v in data["prior"]), Fraction(data["c_star"]), data["k"]
+
+
+@evaluator("lemma1")
+def _evaluate_lemma(data):
+    signs, p, c, k = _parse(data)
+    _check_c_star(signs, c)
+    return lemma1_margin(signs, p, c, k), 0, ">="
+
+
+@evaluator("lemma1_step")
+def _evaluate_step(data):
+    """Triples of the proof's step whose cells have equal A* (the proof says there are none)."""
+    signs, p, c, k = _parse(data)
+    _check_c_star(signs, c)
+    return proof_step_pairs(signs, p, c, k)[1], 0, "=="
+
+
+def _check_c_star(signs, c):
+    lo, hi = coherence_exact(signs)[1]
+    if not lo <= c <= hi:
+        raise ValueError(f"The 'c_star' of the witness must be the space's coherence in [{lo}, {hi}]; got {c} instead.")
+
+
+def _beliefs(rng, K):
+    yield tuple(Fraction(1, K) for _ in range(K))
+    for kind in ("random", "random", "skewed", "skewed"):
+        yield random_prior(rng, K, kind)
+    for _ in range(3):  # near a vertex, where W is close to 1 in every cell
+        w = [Fraction(1, 50 * int(rng.integers(1, 5))) for _ in range(K)]
+        w[int(rng.integers(K))] = Fraction(1)
+        yield tuple(v / sum(w) for v in w)
+
+
+def check(rng=None, budget=8.0, atol=1e-7):
+    """Search spaces and beliefs for a violation of Lemma 1 and of the proof's step.
+
+    ``atol`` bounds the deviation of the library's c* from the certified value.
+    """
+    rng = as_generator(rng)
+    coherence = library.module("coherence")
+    clock = Clock(budget)
+    spaces = beliefs = undecided = violations = 0
+    worst = float("inf")
+    step_fail = {}          # kind of space -> count of failures of P2 (when (1) fails)
+    step_cases, missing = {}, {}
+    step_witness, violation_witness, lib_dev = {}, None, 0.0
+    while spaces < 5 or not clock.expired():
+        a1 = bool(rng.integers(2))
+        signs = random_signs(rng, K=(2, 5), N=(2, 4), A=(2, 4), assumption1=a1)
+        (lo, hi) = coherence_exact(signs)[1]
+        if lo != hi:
+            undecided += 1
+            continue
+        c = lo
+        k = neighborliness(signs)
+        spaces += 1
+        if coherence is not None:
+            lib_dev = max(lib_dev, abs(coherence.coherence(to_space(signs)).c_star - float(c)))
+        m = len(signs[0][0])
+        family = f"{'Assumption 1' if a1 else 'several optimal actions'}, c* {'>= 0' if c >= 0 else '< 0'}"
+        kind = f"{family}, m = {m}"
+        for p in _beliefs(rng, len(signs)):
+            beliefs += 1
+            margin = lemma1_margin(signs, p, c, k)
+            worst = min(worst, float(margin))
+            if margin < 0:
+                violations += 1
+                violation_witness = violation_witness or make_witness(
+                    "lemma1", "Both alternatives of Lemma 1 fail", _data(signs, p, c, k))
+            if min(weighted_prediction(scores(Instance(signs, p, 0, 0, 0, 0, 0), p))) > c:
+                count, same = proof_step_pairs(signs, p, c, k)
+                step_cases[kind] = step_cases.get(kind, 0) + 1
+                missing[kind] = missing.get(kind, 0) + (count == 0)
+                if same:
+                    step_fail[kind] = step_fail.get(kind, 0) + 1
+                    if family not in step_witness or _size(signs) < _size(_parse(step_witness[family].instance)[0]):
+                        step_witness[family] = make_witness(
+                            "lemma1_step", f"All W > c*, and k-neighbours i, j with f(i, a) > c*, f(j, a) < -c* have "
+                            f"the same A*, against the proof's 'which implies A* differ' ({kind})",
+                            _data(signs, p, c, k))
+    lib_note = (f"The library's coherence(hs).c_star deviates from the certified value by at most {lib_dev:.2g}."
+                if coherence is not None else library.missing_note("coherence"))
+    table = "; ".join(f"{kind}: {step_fail.get(kind, 0)}/{n} (no such triple: {missing[kind]})"
+                      for kind, n in sorted(step_cases.items()))
+    evidence = (f"{spaces} random spaces (c* certified exactly by a rational primal/dual pair; {undecided} spaces "
+                f"whose certificate was not tight were skipped), {beliefs} beliefs, exact arithmetic, k = the "
+                f"space's neighborliness: {violations} violations of Lemma 1 (worst margin {worst:.3g}). The proof's "
+                f"step: among beliefs with every W > c*, the k-neighbour triples (i, j, a) with f(i, a) > c* and "
+                f"f(j, a) < -c* include one with A*(i) = A*(j), so that 'which implies A* differ' fails, in "
+                f"(kind of space: failures/cases) {table}. " + lib_note)
+    witnesses = tuple(([violation_witness] if violation_witness else []) + list(step_witness.values()))
+    return CheckResult(id="lemma1", title="Lemma 1", statement=STATEMENT, repaired=None,
+                       verdict=verdict_of(violations == 0), instances=beliefs, worst_margin=worst,
+                       repaired_margin=None, evidence=evidence, witnesses=witnesses,
+                       details={"spaces": spaces, "violations": violations, "step_failures": step_fail,
+                                "step_cases": step_cases, "no_triple": missing, "library_max_deviation": lib_dev,
+                                "library_checked": coherence is not None})
+
+
+def _size(signs):
+    return len(signs) * len(signs[0]) * len(signs[0][0])

@@ -1,0 +1,25 @@
+"""The library's modules that a check evaluates, imported when present.
+
+The checks compare the library's computations (c*, epsilon, the bounds, the belief
+update) with exact enumeration. A module that is not installed is reported as not
+cross-checked, never replaced.
+"""
+
+import importlib
+
+__all__ = ["module", "missing_note"]
+
+
+def module(name):
+    """``gbs_theory.<name>``, or None when that module does not exist."""
+    full = f"gbs_theory.{name}"
+    try:
+        return importlib.import_module(full)
+    except ModuleNotFoundError as e:
+        if e.name != full:
+            raise
+        return None
+
+
+def missing_note(name):
+    return f"gbs_theory.{name} is not available, so the library's computation was not cross-checked."
