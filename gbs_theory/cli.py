@@ -28,6 +28,26 @@ def _describe(args):
     return 0
 
 
+def _positive(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer; got {text!r}")
+    return value
+
+
+def _report(args):
+    from .report import build_report
+
+    result = build_report(args.domain, args.out, n_trials=args.trials, n_steps=args.steps, seed=args.seed,
+                          use_cache=not args.no_cache, beta_hat="default" if args.beta_hat is None else args.beta_hat,
+                          command="gbs-theory " + " ".join(args.argv))
+    total = sum(result.timings.values())
+    print(f"wrote {result.html} and {result.markdown} ({total:.1f} s)")
+    for section in result.sections:
+        print(f"  {'ok ' if section.available else '-- '} {section.title}")
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="gbs-theory", description=__doc__)
     parser.add_argument("--version", action="version", version=f"gbs-theory {__version__}")
@@ -36,11 +56,25 @@ def build_parser():
     describe.add_argument("--domain", default="chain", choices=sorted(DOMAINS))
     describe.add_argument("--seed", type=int, default=0)
     describe.set_defaults(func=_describe)
+
+    report = sub.add_parser("report", help="theory against empirics for one domain: HTML and Markdown report")
+    report.add_argument("--domain", default="chain", choices=sorted(DOMAINS))
+    report.add_argument("--out", default=None, help="output folder (default: a folder named after the domain)")
+    report.add_argument("--trials", type=_positive, default=200, help="Monte-Carlo trials per learner")
+    report.add_argument("--steps", type=_positive, default=100, help="queries per trial")
+    report.add_argument("--seed", type=int, default=0)
+    report.add_argument("--beta-hat", type=float, default=None,
+                        help="the learner's betahat (default: 0.25 for the chain world, else the domain's own)")
+    report.add_argument("--no-cache", action="store_true", help="recompute every stage instead of reading the cache")
+    report.set_defaults(func=_report)
+
     return parser
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(argv)
+    args.argv = argv
     return args.func(args)
 
 

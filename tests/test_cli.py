@@ -24,3 +24,25 @@ def test_console_script_runs():
     out = subprocess.run([sys.executable, "-m", "gbs_theory.cli", "describe"], capture_output=True, text=True,
                          check=True).stdout
     assert "domain        chain" in out
+
+
+def test_report_writes_the_default_folder_named_after_the_domain(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("GBS_THEORY_CACHE", str(tmp_path / "cache"))
+    assert main(["report", "--trials", "4", "--steps", "5", "--seed", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "wrote chain/report.html and chain/report.md" in out
+    for name in ("report.html", "report.md", "metadata.json"):
+        assert (tmp_path / "chain" / name).is_file()
+    meta = (tmp_path / "chain" / "metadata.json").read_text()
+    assert '"command": "gbs-theory report --trials 4 --steps 5 --seed 2"' in meta
+    assert (tmp_path / "cache").is_dir()
+
+
+@pytest.mark.parametrize("argv", [["report", "--trials", "0"], ["report", "--steps", "-3"],
+                                  ["report", "--domain", "nowhere"]])
+def test_report_rejects_bad_options(argv, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    assert "error" in capsys.readouterr().err

@@ -1,0 +1,12 @@
+"""Reports and figures: formatting what the library computed, never computing it here.
+
+* :func:`build_report` (``gbs-theory report``): for one domain, the problem, the
+  conditions of every theorem, the structure of (X, H), the bounds, and Theorem 2 against
+  the empirical error of the learners, as a self-contained HTML page and a Markdown page.
+* :func:`build_figures` (``gbs-theory figures``): the paper's Figures 1-4, 8, 10 and 11
+  from their stated protocols, with the paper's numbers beside ours.
+"""
+
+from .domain_report import ReportResult, build_report
+
+__all__ = ["build_report", "ReportResult"]

@@ -1,0 +1,120 @@
+"""The content of a report, independent of its output format.
+
+A report is a list of :class:`Section`; each section holds blocks (paragraphs, tables,
+figures, preformatted text). :mod:`gbs_theory.report.render` turns the same document
+into a self-contained HTML page and a Markdown page, so the two always say the same.
+A section whose library module is not there yet is built by :func:`unavailable` and says
+so, instead of showing made-up numbers.
+"""
+
+from dataclasses import dataclass, field
+
+__all__ = ["Paragraph", "Table", "Figure", "Preformatted", "Section", "unavailable", "fmt"]
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    """A paragraph of plain text (Markdown-style ``**bold**`` and ``code`` are kept as is)."""
+
+    text: str
+
+
+@dataclass(frozen=True)
+class Preformatted:
+    """Text shown verbatim in a fixed-width font."""
+
+    text: str
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table of already formatted cells.
+
+    Attributes
+    ----------
+    header : tuple of str
+    rows : tuple of tuple of str
+        Each row has ``len(header)`` cells.
+    caption : str
+    """
+
+    header: tuple
+    rows: tuple
+    caption: str = ""
+
+    def __post_init__(self):
+        object.__setattr__(self, "header", tuple(str(h) for h in self.header))
+        object.__setattr__(self, "rows", tuple(tuple(str(c) for c in row) for row in self.rows))
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure written to disk as PNG and SVG, with the data files behind it.
+
+    Attributes
+    ----------
+    name : str
+        File stem: the images are ``figures/<name>.png`` and ``.svg``.
+    caption : str
+    png : bytes
+        The PNG image (embedded in the HTML page as base64).
+    files : tuple of str
+        Every file written for the figure, relative to the report folder (images and data).
+    """
+
+    name: str
+    caption: str
+    png: bytes = field(repr=False)
+    files: tuple = ()
+
+    @property
+    def png_path(self):
+        return f"figures/{self.name}.png"
+
+
+@dataclass(frozen=True)
+class Section:
+    """One section of a report.
+
+    Attributes
+    ----------
+    key : str
+        Stable identifier (the HTML anchor and the test handle), e.g. ``"problem"``.
+    title : str
+    blocks : tuple
+        Paragraphs, tables, figures and preformatted texts, in order.
+    available : bool
+        False when the library module this section formats does not exist yet.
+    """
+
+    key: str
+    title: str
+    blocks: tuple = ()
+    available: bool = True
+
+
+def unavailable(key, title, module, reason=None):
+    """A section that states that the library part it needs is not available yet."""
+    why = reason or f"`{module}` is not available in this version of gbs-theory"
+    return Section(key, title, (Paragraph(f"Not available yet: {why}, so this section is left empty rather "
+                                          "than filled with numbers that the library did not compute."),),
+                   available=False)
+
+
+def fmt(value, digits=4):
+    """Format a number for a table: integers exactly, floats with ``digits`` significant digits."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    if x != x:
+        return "nan"
+    if x in (float("inf"), float("-inf")):
+        return "inf" if x > 0 else "-inf"
+    if x == int(x) and abs(x) < 1e15:
+        return str(int(x))
+    return f"{x:.{digits}g}"

@@ -1,0 +1,199 @@
+"""Figures of the reports: drawing and writing only, from numbers computed by the library.
+
+Every figure is drawn from one *table* (a dict of equal-length 1-D arrays, column name to
+values) or, for graphs, one JSON-able dict, and :func:`write_figure` writes the image (PNG
+and SVG) together with exactly that table (CSV) or dict (JSON), so the data files always
+hold the plotted numbers. Figures use :class:`matplotlib.figure.Figure` directly, never
+``pyplot``: no global state, no display, and the Agg renderer whatever backend the user has.
+"""
+
+import csv
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure as MplFigure
+
+from .document import Figure
+
+__all__ = ["write_figure", "write_table", "read_table", "curves_figure", "error_bound_figure",
+           "neighbor_graph_figure", "times_figure"]
+
+_DPI = 110
+
+
+def write_table(table, path):
+    """Write a table (dict of equal-length 1-D arrays) as CSV with a header row."""
+    names = list(table)
+    columns = [np.asarray(table[n]) for n in names]
+    lengths = {len(c) for c in columns}
+    if len(lengths) > 1:
+        raise ValueError(f"columns of unequal lengths {sorted(lengths)} in table for {path}")
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(names)
+        for row in zip(*columns):
+            w.writerow([repr(float(v)) if np.issubdtype(type(v), np.floating) else v for v in row])
+
+
+def read_table(path):
+    """Read a CSV written by :func:`write_table` back as a dict of float arrays (text columns kept as str)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    table = {}
+    for j, name in enumerate(header):
+        values = [r[j] for r in body]
+        try:
+            table[name] = np.array([float(v) for v in values])
+        except ValueError:
+            table[name] = np.array(values)
+    return table
+
+
+def write_figure(fig, out_dir, name, caption, data):
+    """Save ``fig`` as PNG and SVG under ``out_dir/figures`` and its data under ``out_dir/data``.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    out_dir : path-like
+        The report folder.
+    name : str
+        File stem.
+    caption : str
+    data : dict
+        A table (dict of 1-D arrays, written as CSV) or any JSON-able dict (written as JSON);
+        a table is recognised by all its values being 1-D sequences of one length.
+
+    Returns
+    -------
+    Figure
+        The document block, with the PNG bytes for embedding.
+    """
+    out_dir = Path(out_dir)
+    (out_dir / "figures").mkdir(parents=True, exist_ok=True)
+    (out_dir / "data").mkdir(parents=True, exist_ok=True)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=_DPI, bbox_inches="tight")
+    png = buf.getvalue()
+    (out_dir / "figures" / f"{name}.png").write_bytes(png)
+    fig.savefig(out_dir / "figures" / f"{name}.svg", format="svg", bbox_inches="tight")
+    if _is_table(data):
+        data_file = f"data/{name}.csv"
+        write_table(data, out_dir / data_file)
+    else:
+        data_file = f"data/{name}.json"
+        (out_dir / data_file).write_text(json.dumps(data, indent=1))
+    return Figure(name=name, caption=caption, png=png,
+                  files=(f"figures/{name}.png", f"figures/{name}.svg", data_file))
+
+
+def _is_table(data):
+    try:
+        lengths = {len(np.asarray(v)) for v in data.values() if np.ndim(v) == 1}
+    except TypeError:
+        return False
+    return len(lengths) == 1 and all(np.ndim(v) == 1 for v in data.values())
+
+
+def _axes(width=7.0, height=4.2, ncols=1):
+    fig = MplFigure(figsize=(width * ncols, height), layout="constrained")
+    axes = fig.subplots(1, ncols, squeeze=False)[0]
+    return fig, axes
+
+
+def curves_figure(table, x, series, *, ylabel, title="", log=False, floor=None):
+    """Lines ``table[s]`` against ``table[x]`` for each label ``s`` of ``series``, with optional bands.
+
+    Parameters
+    ----------
+    table : dict of 1-D arrays
+    x : str
+        The column on the x axis.
+    series : sequence of str
+        Columns drawn as lines; where ``table`` has ``"<s> lo"`` and ``"<s> hi"`` the band
+        between them is shaded.
+    ylabel, title : str
+    log : bool
+        Logarithmic y axis; non-positive values are drawn at the bottom edge (their data
+        stay as they are in the table).
+    floor : float, optional
+        Lower limit of a logarithmic y axis.
+    """
+    fig, (ax,) = _axes()
+    for s in series:
+        (line,) = ax.plot(table[x], table[s], label=s, lw=1.6)
+        if f"{s} lo" in table:
+            ax.fill_between(table[x], table[f"{s} lo"], table[f"{s} hi"], color=line.get_color(), alpha=0.18, lw=0)
+    if log:
+        ax.set_yscale("log", nonpositive="clip")
+        if floor is not None:
+            ax.set_ylim(bottom=floor)
+    ax.set_xlabel(x)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3, which="both" if log else "major")
+    ax.legend(fontsize="small")
+    return fig
+
+
+def error_bound_figure(table, empirical, bounds, *, floor, title=""):
+    """Empirical ``P[h_t != h*]`` with Wilson bands against bound curves, on a log scale.
+
+    Parameters
+    ----------
+    table : dict of 1-D arrays
+        Column ``"t"``, and for each label in ``empirical`` the columns ``label``,
+        ``"<label> lo"``, ``"<label> hi"``; for each label in ``bounds`` one column.
+    empirical, bounds : sequence of str
+    floor : float
+        Bottom of the y axis (half a trial's worth of probability, say); zero estimates are
+        drawn at that edge.
+    """
+    fig, (ax,) = _axes(height=4.8)
+    for s in empirical:
+        (line,) = ax.plot(table["t"], table[s], label=s, lw=1.5)
+        ax.fill_between(table["t"], table[f"{s} lo"], table[f"{s} hi"], color=line.get_color(), alpha=0.15, lw=0)
+    for s, style in zip(bounds, ("--", ":", "-.")):
+        ax.plot(table["t"], table[s], style, color="black", lw=1.4, label=s)
+    ax.set_yscale("log", nonpositive="clip")
+    ax.set_ylim(floor, 2.0)
+    ax.axhline(1.0, color="grey", lw=0.8)
+    ax.set_xlabel("t (queries)")
+    ax.set_ylabel("P[h_t != h*]")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize="small", loc="lower left")
+    return fig
+
+
+def neighbor_graph_figure(drawing, *, title=""):
+    """Draw a graph given as ``{"nodes": [{"id", "x", "y"}...], "edges": [{"u", "v", "distance"}...]}``."""
+    fig, (ax,) = _axes(width=6.0, height=6.0)
+    xy = {n["id"]: (n["x"], n["y"]) for n in drawing["nodes"]}
+    for e in drawing["edges"]:
+        (x0, y0), (x1, y1) = xy[e["u"]], xy[e["v"]]
+        ax.plot([x0, x1], [y0, y1], color="#888", lw=0.9, zorder=1)
+    pts = np.array(list(xy.values()))
+    ax.scatter(pts[:, 0], pts[:, 1], s=120, color="#4a7fb5", zorder=2)
+    for node, (px, py) in xy.items():
+        ax.annotate(str(node), (px, py), ha="center", va="center", fontsize=6, color="white", zorder=3)
+    ax.set_title(title)
+    ax.set_axis_off()
+    return fig
+
+
+def times_figure(table, x, series, *, xlabel, ylabel, title=""):
+    """Computation time against problem dimension, log x axis, one marker line per method (Fig. 3)."""
+    fig, (ax,) = _axes()
+    for s in series:
+        ax.plot(table[x], table[s], "o-", label=s)
+    ax.set_xscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize="small")
+    return fig

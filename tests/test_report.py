@@ -1,0 +1,229 @@
+"""The report: every section rendered, valid images, data files that hold the plotted numbers, the cache."""
+
+import json
+import os
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.collections import PathCollection
+
+from gbs_theory.domains.chain import chain_world
+from gbs_theory.report import build_report
+from gbs_theory.report.cache import Cache, cache_key
+from gbs_theory.report.document import Figure, Paragraph, Section, Table, fmt, unavailable
+from gbs_theory.report.domain_report import _optional
+from gbs_theory.report.figures import curves_figure, read_table, write_figure, write_table
+from gbs_theory.report.render import to_html, to_markdown
+
+SECTIONS = ("problem", "structure", "conditions", "bounds", "verdicts", "error", "learning", "metadata")
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    root = tmp_path_factory.mktemp("report")
+    result = build_report("chain", root / "chain", n_trials=20, n_steps=15, seed=3, domain_params={"n_states": 8},
+                          cache_dir=root / "cache", progress=False)
+    return result, root
+
+
+def test_every_section_is_rendered_in_both_pages(report):
+    result, _ = report
+    assert tuple(s.key for s in result.sections) == SECTIONS
+    html = result.html.read_text()
+    md = result.markdown.read_text()
+    for s in result.sections:
+        assert f'<section id="{s.key}"' in html
+        assert f"## {s.title}" in md
+        assert s.blocks, f"section {s.key} is empty"
+        if not s.available:
+            assert "Not available yet" in md.split(f"## {s.title}")[1]
+
+
+def test_problem_section_reports_the_chain_space(report):
+    result, _ = report
+    problem = chain_world(8, rng=3)
+    (table,) = [b for b in result.sections[0].blocks if isinstance(b, Table)]
+    rows = dict(table.rows)
+    assert rows["states |X|"] == "8" and rows["actions |A| = m"] == "2"
+    assert rows["hypotheses |H| (identical greedy policies merged)"] == "7"
+    assert rows["cells N (coarsest partition)"] == "8"
+    assert rows["prior"] == "uniform"
+    assert rows["true hypothesis h*"] == f"index {problem.true_hypothesis}, prior p_0(h*) = {fmt(1 / 7)}"
+    assert rows["learner gammahat, betahat"] == "0.75, 0.25"
+    assert rows["exact noise model (betahat = beta*)"] == "no"
+
+
+def test_html_page_is_self_contained(report):
+    result, _ = report
+    html = result.html.read_text()
+    assert "src=\"figures/" not in html and "<link" not in html and "<script" not in html
+    n_figures = sum(isinstance(b, Figure) for s in result.sections for b in s.blocks)
+    assert html.count('src="data:image/png;base64,') == n_figures == len(result.figures)
+
+
+def test_every_figure_file_is_a_valid_image(report):
+    result, _ = report
+    pngs = sorted((result.out / "figures").glob("*.png"))
+    svgs = sorted((result.out / "figures").glob("*.svg"))
+    assert [p.stem for p in pngs] == [s.stem for s in svgs] == sorted(result.figures)
+    for p in pngs:
+        assert p.read_bytes()[:8] == PNG_SIGNATURE
+    for s in svgs:
+        assert ET.parse(s).getroot().tag == "{http://www.w3.org/2000/svg}svg"
+
+
+def _plotted(fig):
+    """Every line (label, x, y) and every scatter (offsets) drawn in ``fig``."""
+    lines = [(ln.get_label(), np.asarray(ln.get_xdata(), float), np.asarray(ln.get_ydata(), float))
+             for ax in fig.axes for ln in ax.lines]
+    scatters = [c.get_offsets() for ax in fig.axes for c in ax.collections if isinstance(c, PathCollection)]
+    return lines, scatters
+
+
+def test_data_files_reproduce_the_plotted_numbers(report):
+    result, _ = report
+    for name, fig in result.figures.items():
+        lines, scatters = _plotted(fig)
+        csv_path, json_path = result.out / "data" / f"{name}.csv", result.out / "data" / f"{name}.json"
+        if csv_path.exists():
+            table = read_table(csv_path)
+            labelled = [(lab, x, y) for lab, x, y in lines if not lab.startswith("_")]
+            assert labelled
+            for label, x, y in labelled:
+                np.testing.assert_array_equal(y, table[label])
+        else:
+            drawing = json.loads(json_path.read_text())
+            xy = np.array([[n["x"], n["y"]] for n in drawing["nodes"]])
+            np.testing.assert_array_equal(np.asarray(scatters[0]), xy)
+            assert len(lines) == len(drawing["edges"])
+
+
+def test_neighbor_graph_data_is_the_chain_path(report):
+    result, _ = report
+    if _optional("neighborhood")[0] is None:
+        assert "Neighbourhoods: not available yet" in result.markdown.read_text()
+        return
+    drawing = json.loads((result.out / "data" / "neighbor_graph.json").read_text())
+    assert sorted((e["u"], e["v"], e["distance"]) for e in drawing["edges"]) == [(i, i + 1, 1) for i in range(7)]
+
+
+def test_second_report_reads_the_cache_and_no_cache_recomputes(report, tmp_path):
+    result, root = report
+    again = build_report("chain", tmp_path / "again", n_trials=20, n_steps=15, seed=3,
+                         domain_params={"n_states": 8}, cache_dir=root / "cache", progress=False)
+    structure_cached = any(_optional(m)[0] is not None for m in ("neighborhood", "coherence"))
+    stages = {s["stage"]: s["cache"] for s in json.loads(again.metadata.read_text())["stages"]}
+    assert stages["problem"] == "read back" and stages["structure"] == ("read back" if structure_cached else "-")
+    assert (tmp_path / "again" / "report.md").read_text().split("## Run metadata")[0] == \
+        result.markdown.read_text().split("## Run metadata")[0]
+    forced = build_report("chain", tmp_path / "forced", n_trials=20, n_steps=15, seed=3,
+                          domain_params={"n_states": 8}, cache_dir=root / "cache", use_cache=False, progress=False)
+    stages = {s["stage"]: s["cache"] for s in json.loads(forced.metadata.read_text())["stages"]}
+    assert stages["problem"] == "computed" and stages["structure"] == ("computed" if structure_cached else "-")
+
+
+def test_metadata_records_version_seed_parameters_and_stage_times(report):
+    result, _ = report
+    meta = json.loads(result.metadata.read_text())
+    assert meta["versions"]["gbs-theory"]
+    assert meta["parameters"]["seed"] == 3 and meta["parameters"]["n_trials"] == 20
+    assert [s["stage"] for s in meta["stages"]] == ["problem", "structure", "bounds", "verdicts", "runs", "pages"]
+    assert all(s["seconds"] >= 0 for s in meta["stages"])
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def test_report_opens_in_headless_chromium_with_all_images_loaded(report, tmp_path):
+    browser = _chromium()
+    if browser is None:
+        if os.environ.get("CI"):
+            pytest.fail("chromium is required in CI (install Debian's chromium in .ci/run)")
+        pytest.skip("chromium is not installed on this machine")
+    result, _ = report
+    probe = tmp_path / "probe.html"
+    probe.write_text(result.html.read_text().replace("</body>", """<script>
+window.addEventListener('load', () => {
+  const imgs = [...document.images];
+  document.body.setAttribute('data-images', imgs.length + ':' + imgs.filter(i => i.complete && i.naturalWidth > 0).length);
+});</script></body>"""))
+    dom = subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                          "--virtual-time-budget=5000", "--dump-dom", probe.as_uri()],
+                         capture_output=True, text=True, timeout=60).stdout
+    n = sum(isinstance(b, Figure) for s in result.sections for b in s.blocks)
+    assert f'data-images="{n}:{n}"' in dom
+
+
+def test_missing_module_is_reported_not_hidden():
+    mod, why = _optional("no_such_module_here")
+    assert mod is None and why == "`gbs_theory.no_such_module_here` is not available in this version of gbs-theory"
+    mod, why = _optional("noise", "NoiseModel", "no_such_name")
+    assert mod is None and why == "`gbs_theory.noise` does not provide `no_such_name` yet"
+    section = unavailable("x", "X", "gbs_theory.nothing")
+    assert not section.available and "Not available yet" in to_markdown("t", [section])
+    assert 'class="unavailable"' in to_html("t", [section])
+
+
+def test_rendering_escapes_and_formats():
+    sections = [Section("s", "A <b> & c", (Paragraph("use `code` and **bold** <x>"),
+                                            Table(("a|b", "c"), [("1", "x|y")], caption="cap")))]
+    html = to_html("T", sections)
+    assert "A &lt;b&gt; &amp; c" in html and "<code>code</code>" in html and "<strong>bold</strong>" in html
+    assert "&lt;x&gt;" in html and "<caption>cap</caption>" in html
+    md = to_markdown("T", sections)
+    assert "| a\\|b | c |" in md and "| 1 | x\\|y |" in md
+
+
+@pytest.mark.parametrize("value, expected", [(True, "yes"), (3, "3"), (2.0, "2"), (0.123456, "0.1235"),
+                                             (float("inf"), "inf"), (float("nan"), "nan"), ("abc", "abc"),
+                                             (np.float64(1e-7), "1e-07")])
+def test_fmt(value, expected):
+    assert fmt(value) == expected
+
+
+def test_cache_computes_once_per_key_and_recomputes_when_disabled(tmp_path):
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"n": len(calls)}
+
+    cache = Cache(tmp_path)
+    assert cache.get_or_compute("k", {"a": 1}, compute) == {"n": 1}
+    assert cache.get_or_compute("k", {"a": 1}, compute) == {"n": 1}
+    assert cache.get_or_compute("k", {"a": 2}, compute) == {"n": 2}
+    assert cache.hits == ["k"] and cache.misses == ["k", "k"]
+    assert Cache(tmp_path, enabled=False).get_or_compute("k", {"a": 1}, compute) == {"n": 3}
+    assert Cache(tmp_path).get_or_compute("k", {"a": 1}, compute) == {"n": 3}
+    assert cache_key("k", {"a": 1, "b": 2}) == cache_key("k", {"b": 2, "a": 1}) != cache_key("j", {"a": 1, "b": 2})
+
+
+def test_cache_directory_is_emptied_when_disabled(tmp_path):
+    d = Cache(tmp_path).directory("runs", {"a": 1})
+    (d / "x").write_text("1")
+    assert (Cache(tmp_path).directory("runs", {"a": 1}) / "x").exists()
+    assert not (Cache(tmp_path, enabled=False).directory("runs", {"a": 1}) / "x").exists()
+
+
+def test_written_table_and_figure_round_trip(tmp_path):
+    table = {"t": np.arange(4), "a": np.array([0.5, 0.25, 0.125, 0.0625]), "a lo": np.zeros(4), "a hi": np.ones(4)}
+    fig = curves_figure(table, "t", ["a"], ylabel="p", log=True, floor=1e-3)
+    block = write_figure(fig, tmp_path, "curve", "cap", table)
+    assert block.png[:8] == PNG_SIGNATURE and block.files == ("figures/curve.png", "figures/curve.svg",
+                                                              "data/curve.csv")
+    back = read_table(tmp_path / "data" / "curve.csv")
+    for k, v in table.items():
+        np.testing.assert_array_equal(back[k], v)
+    (line,) = fig.axes[0].lines
+    np.testing.assert_array_equal(line.get_ydata(), back["a"])
+    with pytest.raises(ValueError, match="unequal lengths"):
+        write_table({"a": [1, 2], "b": [1]}, tmp_path / "bad.csv")
