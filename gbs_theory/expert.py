@@ -1,0 +1,114 @@
+"""The simulated expert who answers the learner's queries (paper, eqs. 2, 10 and 11)."""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._validation import check_array, check_index, check_scalar, fail
+from .hypotheses import HypothesisSpace
+from .noise import NoiseModel
+
+__all__ = ["NoisyExpert"]
+
+
+@dataclass(frozen=True, eq=False)
+class NoisyExpert:
+    """An expert with target hypothesis ``h*`` who answers with noise.
+
+    * Action query at a cell: an action drawn from
+      :meth:`NoiseModel.answer_probabilities <gbs_theory.noise.NoiseModel.answer_probabilities>`
+      of the true optimal set, i.e. ``gamma*`` on the optimal action and ``beta*`` on each
+      other (eq. 2) for the per-action model, or total mass ``gamma*`` on the optimal set
+      and ``1 - gamma*`` on the rest, each uniform within (eq. 10), for the aggregated one.
+    * Reward query at a state: ``u ~ N(r*(x), sigma / 2)``, the density
+      ``exp(-(u - r*(x))^2 / sigma)`` of eq. (11) with its sign corrected (claim 10).
+
+    Everything is drawn from the generator passed to each call.
+
+    Parameters
+    ----------
+    hs : HypothesisSpace
+    true_hypothesis : int
+        The index of ``h*`` in ``hs``.
+    noise : NoiseModel
+        Its ``gamma_star``, ``beta_star`` are the expert's.
+    true_reward : array_like of shape (X,), optional
+        ``r*`` as a state reward, for reward queries.
+    sigma : float, optional
+        The ``sigma > 0`` of eq. (11), for reward queries.
+
+    Attributes
+    ----------
+    answer_table : ndarray of shape (N, A)
+        ``P[a_t = a | x_t in X_i]`` for every cell.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(8, true_boundary=3)
+    >>> e = NoisyExpert.from_problem(p)
+    >>> e.answer_table[:4]
+    array([[0.1, 0.9],
+           [0.1, 0.9],
+           [0.1, 0.9],
+           [0.9, 0.1]])
+    """
+
+    hs: HypothesisSpace
+    true_hypothesis: int
+    noise: NoiseModel
+    true_reward: np.ndarray = None
+    sigma: float = None
+    answer_table: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        owner = "NoisyExpert"
+        if not isinstance(self.hs, HypothesisSpace):
+            fail("hs", owner, "be a HypothesisSpace", f"an object of type {type(self.hs).__name__}")
+        k = check_index(self.true_hypothesis, "true_hypothesis", owner, self.hs.n_hypotheses)
+        if not isinstance(self.noise, NoiseModel):
+            fail("noise", owner, "be a NoiseModel", f"an object of type {type(self.noise).__name__}")
+        if self.true_reward is not None:
+            r = check_array(self.true_reward, "true_reward", owner, shape=(self.hs.n_states,)).copy()
+            r.setflags(write=False)
+            object.__setattr__(self, "true_reward", r)
+        if self.sigma is not None:
+            object.__setattr__(self, "sigma", check_scalar(self.sigma, "sigma", owner, low=0.0,
+                                                           low_inclusive=False))
+        optimal = self.hs.signs[k] > 0
+        cell_arg = (lambda i: i) if self.noise.n_cells is not None else (lambda i: None)
+        table = np.stack([self.noise.answer_probabilities(optimal[i], cell_arg(i)) for i in range(self.hs.n_cells)])
+        table.setflags(write=False)
+        object.__setattr__(self, "true_hypothesis", k)
+        object.__setattr__(self, "answer_table", table)
+
+    @classmethod
+    def from_problem(cls, problem, noise=None, sigma=None):
+        """The expert of a :class:`~gbs_theory.problem.Problem` (its ``noise`` unless given)."""
+        r = problem.true_reward
+        return cls(problem.hypotheses, problem.true_hypothesis, problem.noise if noise is None else noise,
+                   true_reward=r if r.ndim == 1 else None, sigma=sigma)
+
+    def answer_actions(self, cells, rngs):
+        """One noisy action per queried cell; ``cells`` (T,), one generator per entry; returns (T,) int64."""
+        cells = np.asarray(cells, dtype=np.int64)
+        u = np.array([g.random() for g in rngs])
+        cdf = np.cumsum(self.answer_table[cells], axis=1)
+        return np.minimum((cdf <= u[:, None] * cdf[:, -1:]).sum(axis=1), self.hs.n_actions - 1)
+
+    def answer_rewards(self, states, rngs):
+        """One noisy reward per queried state (eq. 11); ``states`` (T,); returns (T,) float64."""
+        if self.true_reward is None or self.sigma is None:
+            fail("true_reward, sigma", "NoisyExpert.answer_rewards", "be given to answer reward queries", "None")
+        z = np.array([g.standard_normal() for g in rngs])
+        return self.true_reward[np.asarray(states, dtype=np.int64)] + np.sqrt(self.sigma / 2.0) * z
+
+    def answer_action(self, cell, rng):
+        """One noisy action at ``cell``, drawn from ``rng`` (anything ``default_rng`` accepts)."""
+        cell = check_index(cell, "cell", "NoisyExpert.answer_action", self.hs.n_cells)
+        return int(self.answer_actions([cell], [np.random.default_rng(rng)])[0])
+
+    def answer_reward(self, state, rng):
+        """One noisy reward at ``state`` (eq. 11), drawn from ``rng``."""
+        state = check_index(state, "state", "NoisyExpert.answer_reward", self.hs.n_states)
+        return float(self.answer_rewards([state], [np.random.default_rng(rng)])[0])
