@@ -1,0 +1,133 @@
+"""The protocol every query strategy follows, and the random choices they share.
+
+A strategy picks the next query given a belief: a cell to ask an action about ("which
+action is optimal in this state?", Algorithms 1-3) or a state to ask the reward of
+(Section 3.3). It works on a batch of ``T`` beliefs (:class:`~gbs_theory.belief.Beliefs`)
+with one random generator per row, so that trial ``t`` sees the same stream whatever
+the batch it runs in; :meth:`QueryStrategy.select` is the one-belief form.
+
+Random choices. Every call of :meth:`QueryStrategy.select_batch` draws a fixed number of
+uniforms from each row's generator, whatever the belief, and turns them into choices by
+:func:`choose`; so a trial's stream never depends on the other rows of its batch.
+"""
+
+import abc
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from .._validation import fail
+from ..belief import Belief, Beliefs
+
+__all__ = ["QueryStrategy", "Queries", "Query", "STOP", "TIE_RULES", "choose", "uniforms", "tied_choice"]
+
+STOP = -1
+"""The index a strategy returns for a row it has stopped (Algorithm 3's stopping rule)."""
+
+TIE_RULES = ("random", "first")
+"""How a strategy picks among tied candidates: uniformly at random, or the lowest index."""
+
+
+@dataclass(frozen=True, eq=False)
+class Queries:
+    """The queries chosen for a batch of beliefs.
+
+    Attributes
+    ----------
+    index : ndarray of int64, shape (T,)
+        A cell for an action query, a state for a reward query, :data:`STOP` for a row
+        whose strategy has stopped.
+    reward : ndarray of bool, shape (T,)
+        Whether each query asks for a reward (else for an action).
+    """
+
+    index: np.ndarray
+    reward: np.ndarray
+
+
+class Query(NamedTuple):
+    """One query: ``index`` (cell, state or :data:`STOP`) and whether it asks for a ``reward``."""
+
+    index: int
+    reward: bool
+
+
+class QueryStrategy(abc.ABC):
+    """A rule that picks the next query from a belief and a random generator.
+
+    Subclasses implement :meth:`select_batch`; those that need more than the belief
+    (the MDP, the rewards, the noise) get it in :meth:`bind`.
+    """
+
+    #: What the strategy asks for: ``"action"``, ``"reward"`` or ``"both"``.
+    feedback = "action"
+
+    #: Number of uniforms :meth:`select_batch` draws per row.
+    n_uniforms = 1
+
+    @property
+    def name(self):
+        """A short label for results and figures."""
+        return type(self).__name__
+
+    def bind(self, problem, noise, sigma_hat=None):
+        """This strategy, ready for ``problem`` with the learner's ``noise`` (and reward noise ``sigma_hat``).
+
+        The default needs nothing and returns ``self``.
+        """
+        return self
+
+    @abc.abstractmethod
+    def select_batch(self, beliefs, rngs):
+        """The next query of every row of ``beliefs`` (:class:`Beliefs`); ``rngs`` holds T generators.
+
+        Returns
+        -------
+        Queries
+        """
+
+    def select(self, belief, rng):
+        """The next query for one :class:`Belief`, drawing from the generator ``rng``.
+
+        Returns
+        -------
+        Query
+        """
+        if not isinstance(belief, Belief):
+            fail("belief", f"{self.name}.select", "be a Belief", f"an object of type {type(belief).__name__}")
+        q = self.select_batch(belief.batch, [np.random.default_rng(rng)])
+        return Query(int(q.index[0]), bool(q.reward[0]))
+
+    def _check_batch(self, beliefs, rngs):
+        owner = f"{self.name}.select_batch"
+        if not isinstance(beliefs, Beliefs):
+            fail("beliefs", owner, "be a Beliefs batch", f"an object of type {type(beliefs).__name__}")
+        if len(rngs) != beliefs.n_trials:
+            fail("rngs", owner, f"hold one generator per row ({beliefs.n_trials})", f"{len(rngs)} generators")
+
+
+def uniforms(rngs, n):
+    """``n`` uniforms from each generator, shape (T, n)."""
+    return np.stack([g.random(n) for g in rngs]) if len(rngs) else np.empty((0, n))
+
+
+def choose(mask, u):
+    """The ``floor(u * count)``-th true entry of each row of ``mask`` (T, n): a uniform pick.
+
+    Rows without a true entry give 0; ``u`` has shape (T,).
+    """
+    count = mask.sum(axis=1)
+    k = np.minimum((u * count).astype(np.int64), np.maximum(count - 1, 0))
+    return np.argmax(np.cumsum(mask, axis=1) > k[:, None], axis=1)
+
+
+def tied_choice(mask, u, tie):
+    """Pick among the true entries of each row of ``mask``: uniformly (``tie="random"``) or the first."""
+    return choose(mask, u) if tie == "random" else np.argmax(mask, axis=1)
+
+
+def check_tie(tie, owner, name="tie"):
+    """Validate a tie rule (one of :data:`TIE_RULES`)."""
+    if tie not in TIE_RULES:
+        fail(name, owner, f"be one of {TIE_RULES}", repr(tie))

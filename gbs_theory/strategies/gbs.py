@@ -1,0 +1,187 @@
+"""GBS-IRL, Algorithms 1, 2 and 3 (``../shared/theory.md``, Section 2).
+
+All three look at the weighted prediction ``W(p_t, [x]_i)`` of every cell and its
+minimum ``c_t = min_i W(p_t, [x]_i)``:
+
+* Algorithm 2 queries a cell of ``argmin_i W``;
+* Algorithm 1 first looks for 1-neighbours ``X_i, X_j`` (Definition 1) with
+  ``W(p_t, [x]_i) > c``, ``W(p_t, [x]_j) > c`` and ``A*(p_t, [x]_i) != A*(p_t, [x]_j)``
+  and, if there are some, queries ``X_i`` or ``X_j`` with probability 1/2 each; the
+  threshold ``c`` is ``c_t`` as printed, or ``c*`` (the repair of claim 6);
+* Algorithm 3 queries ``argmin_i W`` while ``c_t < chat`` and stops otherwise.
+
+The update (eq. 6 or eq. 10) is the learner's noise model's, not the strategy's: run
+Algorithm 3 with an aggregated :class:`~gbs_theory.noise.NoiseModel` (eq. 10).
+"""
+
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import check_scalar, fail
+from ..belief import TIE_ATOL, predicted_actions, weighted_prediction
+from .base import STOP, Queries, QueryStrategy, check_tie, tied_choice, uniforms
+
+__all__ = ["GBS", "argmin_cells", "one_neighbour_pairs"]
+
+_THRESHOLDS = ("c_t", "c_star")
+_PAIRS = weakref.WeakKeyDictionary()
+_C_STAR = weakref.WeakKeyDictionary()
+
+
+def argmin_cells(W, u, tie="random", atol=TIE_ATOL):
+    """A cell of ``argmin_i W`` per row, ties (within ``atol``) broken by ``tie``; W (T, N), u (T,)."""
+    return tied_choice(W <= W.min(axis=1, keepdims=True) + atol, u, tie)
+
+
+def one_neighbour_pairs(hs):
+    """The pairs of 1-neighbour cells (Definition 1 with k = 1), shape (E, 2), ``i < j``.
+
+    Cells of the coarsest partition differ under at least one hypothesis, so 1-neighbours
+    differ under exactly one, ``k``: they agree on the sign table with row ``k`` removed.
+    For each ``k`` the cells are grouped by a random 64-bit projection of that table
+    (``O(K N A)`` per ``k`` with a sort), and every candidate pair is then checked exactly,
+    so a hash collision cannot produce a wrong pair. Cached per space.
+    """
+    if hs in _PAIRS:
+        return _PAIRS[hs]
+    K, N, A = hs.signs.shape
+    rng = np.random.default_rng(0)
+    weights = rng.integers(0, 2**63, size=(K, A), dtype=np.uint64)
+    with np.errstate(over="ignore"):
+        per_k = np.einsum("kia,ka->ki", (hs.signs > 0).astype(np.uint64), weights)
+        total = per_k.sum(axis=0)
+    found = set()
+    for k in range(K):
+        with np.errstate(over="ignore"):
+            key = total - per_k[k]
+        order = np.argsort(key, kind="stable")
+        same = np.flatnonzero(key[order][1:] == key[order][:-1])
+        for s in same:
+            start = s
+            while start > 0 and key[order[start - 1]] == key[order[s]]:
+                start -= 1
+            for a in order[start:s + 1]:
+                b = order[s + 1]
+                found.add((min(a, b), max(a, b)))
+    pairs = sorted(p for p in found
+                   if (hs.signs[:, p[0]] != hs.signs[:, p[1]]).any(axis=1).sum() == 1)
+    out = np.array(pairs, dtype=np.int64).reshape(-1, 2)
+    out.setflags(write=False)
+    _PAIRS[hs] = out
+    return out
+
+
+def _c_star(hs):
+    if hs not in _C_STAR:
+        from ..coherence import coherence
+
+        _C_STAR[hs] = float(coherence(hs).c_star)
+    return _C_STAR[hs]
+
+
+@dataclass(frozen=True, eq=False)
+class GBS(QueryStrategy):
+    """GBS-IRL, version 1, 2 or 3.
+
+    Parameters
+    ----------
+    version : {1, 2, 3}, default 1
+        Algorithm 1 (1-neighbour pairs, then ``argmin W``), 2 (``argmin W``) or 3
+        (``argmin W`` with the threshold ``c_hat`` and its stopping rule).
+    threshold : {"c_t", "c_star"}, default "c_t"
+        Version 1's pair test ``W > c``: ``c_t`` as printed in Algorithm 1, or ``c*``
+        (claim 6: the proof of Theorem 2 needs ``c_t <= c*`` in the else branch, which only
+        the ``c*`` test guarantees). The default is the published algorithm; the repair is
+        one argument away.
+    c_star : float, optional
+        ``c*`` for ``threshold="c_star"``; computed when needed from
+        :func:`gbs_theory.coherence.coherence` (an LP per action) and cached per space.
+    pair_rule : {"random", "first"}, default "random"
+        Which qualifying 1-neighbour pair version 1 queries when several qualify (the paper
+        does not say): uniformly at random, which favours no region of the state space, or
+        the first in the order of :func:`one_neighbour_pairs`.
+    tie : {"random", "first"}, default "random"
+        Which cell of ``argmin_i W`` to query when several are within ``atol`` of the
+        minimum. Uniform, because the paper "samples x_{t+1} from" the minimising set and
+        a fixed rule would favour low cell numbers.
+    c_hat : float, default 0.9
+        Version 3's threshold ``chat < 1``: it stops once every cell has
+        ``W > chat``, i.e. some action carries more than ``(1 + chat) / 2 = 95%`` of the mass.
+    atol : float, default :data:`~gbs_theory.belief.TIE_ATOL`
+        Tolerance of every comparison of W (ties in ``argmin``, ``A*``, and the strict
+        ``W > c`` tests, which require ``W > c + atol``).
+    dtype : numpy dtype, default float32
+        Precision of the product giving W (see :mod:`gbs_theory.belief`).
+
+    Examples
+    --------
+    >>> from gbs_theory.belief import Belief
+    >>> from gbs_theory.domains import chain_world
+    >>> hs = chain_world(8, true_boundary=3).hypotheses
+    >>> GBS(version=2, tie="first").select(Belief(hs), rng=0)
+    Query(index=3, reward=False)
+    """
+
+    version: int = 1
+    threshold: str = "c_t"
+    c_star: float = None
+    pair_rule: str = "random"
+    tie: str = "random"
+    c_hat: float = 0.9
+    atol: float = TIE_ATOL
+    dtype: object = np.float32
+
+    n_uniforms = 3
+
+    def __post_init__(self):
+        owner = "GBS"
+        if self.version not in (1, 2, 3) or isinstance(self.version, bool):
+            fail("version", owner, "be 1, 2 or 3", repr(self.version))
+        if self.threshold not in _THRESHOLDS:
+            fail("threshold", owner, f"be one of {_THRESHOLDS}", repr(self.threshold))
+        check_tie(self.pair_rule, owner, "pair_rule")
+        check_tie(self.tie, owner)
+        if self.c_star is not None:
+            check_scalar(self.c_star, "c_star", owner, low=-1.0, high=1.0)
+        check_scalar(self.c_hat, "c_hat", owner, low=-1.0, high=1.0, high_inclusive=False)
+        check_scalar(self.atol, "atol", owner, low=0.0)
+
+    @property
+    def name(self):
+        return f"GBS-v{self.version}" + ("*" if self.version == 1 and self.threshold == "c_star" else "")
+
+    def bind(self, problem, noise, sigma_hat=None):
+        if self.version == 1:
+            one_neighbour_pairs(problem.hypotheses)
+        return self
+
+    def select_batch(self, beliefs, rngs):
+        self._check_batch(beliefs, rngs)
+        u = uniforms(rngs, self.n_uniforms)
+        delta = beliefs.action_mass(self.dtype)
+        W = weighted_prediction(delta)
+        cells = argmin_cells(W, u[:, 0], self.tie, self.atol)
+        if self.version == 3:
+            cells = np.where(W.min(axis=1) < self.c_hat, cells, STOP)
+        elif self.version == 1:
+            cells = self._pair_queries(beliefs.hs, delta, W, u, cells)
+        return Queries(cells.astype(np.int64), np.zeros(cells.shape, dtype=bool))
+
+    def _pair_queries(self, hs, delta, W, u, fallback):
+        pairs = one_neighbour_pairs(hs)
+        if pairs.shape[0] == 0:
+            return fallback
+        if self.threshold == "c_t":
+            c = W.min(axis=1, keepdims=True)
+        else:
+            c = _c_star(hs) if self.c_star is None else self.c_star
+        above = W > c + self.atol
+        codes = np.packbits(predicted_actions(delta, self.atol), axis=2, bitorder="little")
+        codes = codes.view(np.uint8).reshape(W.shape[0], W.shape[1], -1)
+        differ = (codes[:, pairs[:, 0]] != codes[:, pairs[:, 1]]).any(axis=2)
+        qualify = above[:, pairs[:, 0]] & above[:, pairs[:, 1]] & differ
+        e = tied_choice(qualify, u[:, 1], self.pair_rule)
+        side = (u[:, 2] >= 0.5).astype(np.int64)
+        return np.where(qualify.any(axis=1), pairs[e, side], fallback)

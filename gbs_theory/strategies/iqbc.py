@@ -1,0 +1,99 @@
+"""Imitation query-by-committee (IQBC; Judah et al. 2011), as used in the paper's Section 4.1.
+
+IQBC queries the state of largest vote entropy ``V_E(x) = -sum_a v(x, a) log v(x, a)``,
+where ``v(x, .)`` is the committee's vote share on the actions at ``x``. The paper
+writes ``v(x, a) = n_H(x, a) / |H|`` with ``n_H(x, a)`` the number of hypotheses of the
+fixed H with ``a`` optimal (``../shared/theory.md``, Section 3): read literally, the
+votes never change with the data and IQBC queries the same state forever. A committee
+"reflects what has been learned" when its members are drawn from the current posterior;
+:class:`IQBC` offers three committees:
+
+* ``"posterior"`` (default): every hypothesis votes with its posterior weight,
+  ``n(x, a) = delta(p_t, x, a)`` (eq. 14). This is the limit of a committee of ``n``
+  members sampled from ``p_t`` as ``n`` grows, without its sampling noise, and it costs
+  the same single product as GBS's W;
+* ``"sampled"``: ``committee_size`` hypotheses drawn from ``p_t`` (with replacement) at
+  every query, as in query-by-committee proper;
+* ``"literal"``: the paper's formula, every hypothesis of H with weight ``1 / |H|``.
+
+Several optimal actions. A hypothesis votes for every action of ``A_h(x)`` (approval), so
+``sum_a n(x, a)`` can exceed the committee's weight and ``n / |H|`` is no distribution;
+the vote shares are normalised, ``v(x, a) = n(x, a) / sum_b n(x, b)``, which is the
+paper's formula under Assumption 1 and a proper entropy in general.
+"""
+
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import check_scalar, fail
+from ..belief import TIE_ATOL, action_mass
+from .base import Queries, QueryStrategy, check_tie, tied_choice, uniforms
+
+__all__ = ["IQBC", "vote_entropy"]
+
+_COMMITTEES = ("posterior", "sampled", "literal")
+
+
+def vote_entropy(votes):
+    """``V_E = -sum_a v log v`` of the normalised ``votes`` (T, N, A) -> (T, N), with ``0 log 0 = 0``."""
+    v = votes / votes.sum(axis=2, keepdims=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        terms = np.where(v > 0, v * np.log(v), 0.0)
+    return -terms.sum(axis=2)
+
+
+@dataclass(frozen=True, eq=False)
+class IQBC(QueryStrategy):
+    """Query the cell of largest vote entropy.
+
+    Parameters
+    ----------
+    committee : {"posterior", "sampled", "literal"}, default "posterior"
+        Who votes (see the module notes).
+    committee_size : int, default 20
+        Members drawn from the posterior for ``committee="sampled"``.
+    tie : {"random", "first"}, default "random"
+        Which cell among those within ``atol`` of the largest entropy.
+    atol : float
+    dtype : numpy dtype, default float32
+        Precision of the vote product.
+    """
+
+    committee: str = "posterior"
+    committee_size: int = 20
+    tie: str = "random"
+    atol: float = TIE_ATOL
+    dtype: object = np.float32
+
+    def __post_init__(self):
+        owner = "IQBC"
+        if self.committee not in _COMMITTEES:
+            fail("committee", owner, f"be one of {_COMMITTEES}", repr(self.committee))
+        check_scalar(self.committee_size, "committee_size", owner, kind=numbers.Integral, low=1)
+        check_tie(self.tie, owner)
+        check_scalar(self.atol, "atol", owner, low=0.0)
+
+    @property
+    def name(self):
+        return "IQBC" if self.committee == "posterior" else f"IQBC-{self.committee}"
+
+    def select_batch(self, beliefs, rngs):
+        self._check_batch(beliefs, rngs)
+        u = uniforms(rngs, 1)[:, 0]
+        weights = self._weights(beliefs, rngs)
+        entropy = vote_entropy(action_mass(beliefs.hs, weights, self.dtype).astype(np.float64))
+        best = entropy >= entropy.max(axis=1, keepdims=True) - self.atol
+        cells = tied_choice(best, u, self.tie)
+        return Queries(cells.astype(np.int64), np.zeros(cells.shape, dtype=bool))
+
+    def _weights(self, beliefs, rngs):
+        T, K = beliefs.log_probabilities.shape
+        if self.committee == "literal":
+            return np.full((T, K), 1.0 / K)
+        p = beliefs.probabilities
+        if self.committee == "posterior":
+            return p
+        p = p / p.sum(axis=1, keepdims=True)
+        return np.stack([g.multinomial(self.committee_size, row) for g, row in zip(rngs, p)]) / self.committee_size
