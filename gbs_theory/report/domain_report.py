@@ -37,7 +37,7 @@ from ..noise import NoiseModel
 from . import sections
 from .cache import Cache
 from .document import Paragraph, Section, unavailable
-from .figures import neighbor_graph_figure, write_figure
+from .figures import curves_figure, error_bound_figure, neighbor_graph_figure, write_figure
 from .render import to_html, to_markdown
 
 __all__ = ["build_report", "ReportResult", "REPORT_BETA_HAT"]
@@ -197,8 +197,8 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
         bound_sections, bounds = stages.run("bounds", lambda: _bounds_sections(problem, noise, structure, delta))
         body += bound_sections
         body += stages.run("verdicts", lambda: [_verdicts_section(cache, seed)])
-        body += stages.run("runs", lambda: _runs_sections(problem, noise, bounds, cache, key, n_trials, n_steps,
-                                                          out, figures, progress))
+        body += stages.run("runs", lambda: _runs_sections(problem, noise, structure, bounds, cache, key, n_trials,
+                                                          n_steps, out, figures, progress))
         metadata = {
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "command": command or f"gbs-theory report --domain {domain}",
@@ -374,6 +374,105 @@ def _verdicts_section(cache, seed):
     raise NotImplementedError
 
 
-def _runs_sections(problem, noise, bounds, cache, key, n_trials, n_steps, out, figures, progress):
-    return [unavailable("error", "Theorem 2 against the empirical error", "gbs_theory.experiment"),
-            unavailable("learning", "Policy accuracy and value loss", "gbs_theory.experiment")]
+def _learners(mod, coherence):
+    """The report's learners, labelled; GBS v1 repaired needs c* and is left out without it."""
+    learners = {"GBS-IRL v1 (as printed, W > c_t)": mod.GBS(version=1)}
+    if not coherence.missing:
+        learners["GBS-IRL v1 repaired (W > c*)"] = mod.GBS(version=1, threshold="c_star",
+                                                           c_star=float(coherence.value.c_star))
+    learners.update({"GBS-IRL v2": mod.GBS(version=2), "IQBC": mod.IQBC(), "random sampling": mod.RandomQueries()})
+    return learners
+
+
+EXACT_LABEL = "GBS-IRL v1, exact model (betahat = beta*)"
+
+
+def _runs(problem, noise, coherence, cache, key, n_trials, n_steps, progress):
+    """Monte-Carlo runs of every learner (and of GBS v1 under the exact model), resumable from the cache."""
+    strategies, why = _optional("strategies", "GBS", "IQBC", "RandomQueries")
+    if strategies is None:
+        return Outcome(missing=why)
+    learners = _learners(strategies, coherence)
+    params = {**key, "n_trials": n_trials, "n_steps": n_steps}
+
+    def run(mod):
+        folder = cache.directory("runs", params)
+        result = mod.run_experiment(problem, learners, n_trials=n_trials, n_steps=n_steps, seed=key["seed"],
+                                    noise=noise, directory=folder, progress=progress)
+        summaries = {name: result.summary(name) for name in learners}
+        if not noise.is_exact:
+            exact = mod.run_experiment(problem, {EXACT_LABEL: strategies.GBS(version=1)}, n_trials=n_trials,
+                                       n_steps=n_steps, seed=key["seed"], noise=_exact(noise), directory=folder,
+                                       progress=progress)
+            summaries[EXACT_LABEL] = exact.summary(EXACT_LABEL)
+        cache.record("runs", hit=not any(result.n_computed.values()))
+        return {"summaries": summaries, "computed": sum(result.n_computed.values())}
+
+    return _attempt("experiment", ("run_experiment",), run)
+
+
+def _runs_sections(problem, noise, structure, bounds, cache, key, n_trials, n_steps, out, figures, progress):
+    runs = _runs(problem, noise, structure["coherence"], cache, key, n_trials, n_steps, progress)
+    curve = None
+    report_bound = bounds["report"]
+    if not report_bound.missing:
+        hs = problem.hypotheses
+        curve = _attempt("bounds", ("theorem2_bound",), lambda mod: mod.theorem2_bound(
+            np.arange(n_steps + 1), report_bound.value["lambda"], hs.n_hypotheses,
+            float(hs.prior[problem.true_hypothesis])))
+    blocks_error, blocks_learning = [], []
+    if runs.missing and (curve is None or curve.missing):
+        return [unavailable("error", ERROR_TITLE, "gbs_theory.experiment", runs.missing),
+                unavailable("learning", LEARNING_TITLE, "gbs_theory.experiment", runs.missing)]
+    table, empirical, drawn = _error_table(problem, structure, report_bound, curve, runs)
+    if table is not None:
+        fig = error_bound_figure(table, empirical, drawn, floor=0.5 / n_trials,
+                                 title=f"{problem.name}: Theorem 2 against P[h_t != h*]")
+        figures["error_vs_bound"] = fig
+        blocks_error.append(write_figure(
+            fig, out, "error_vs_bound",
+            f"Empirical P[h_t != h*] over {n_trials} trials with 95% Wilson intervals (shaded), log scale; "
+            f"estimates of 0 sit on the bottom edge. Black: Theorem 2's bound as printed, |H|(1 - lambda)^t, and "
+            f"as its proof gives it, C_0(1 - lambda)^t (claim 5), where they say something.", table))
+    sections_out = [sections.error_section(ERROR_TITLE, structure, report_bound, curve, runs, blocks_error)]
+    if runs.missing:
+        sections_out.append(unavailable("learning", LEARNING_TITLE, "gbs_theory.experiment", runs.missing))
+    else:
+        summaries = runs.value["summaries"]
+        for name, metric, ylabel in (("accuracy", "accuracy", "accuracy (x n. states)"),
+                                     ("value_loss", "value_loss", "value loss")):
+            table = {"t": summaries[next(iter(summaries))].steps,
+                     **{label: getattr(s, metric) for label, s in summaries.items()}}
+            fig = curves_figure(table, "t", list(summaries), ylabel=ylabel,
+                                title=f"{problem.name}: {ylabel} (mean of {n_trials} trials)")
+            figures[name] = fig
+            blocks_learning.append(write_figure(
+                fig, out, name, f"Mean {ylabel} of the learner's greedy policy against the number of queries, as "
+                                f"in the paper's Figures 1-2 ({n_trials} trials).", table))
+        sections_out.append(sections.learning_section(LEARNING_TITLE, summaries, blocks_learning, n_steps))
+    return sections_out
+
+
+def _error_table(problem, structure, report_bound, curve, runs):
+    """The table of the error figure: ``t``, each learner's error with its interval, the bounds that bite."""
+    drawn = []
+    table = {}
+    if curve is not None and not curve.missing:
+        nb = structure["neighborhood"].value
+        reasons = sections.vacuity(report_bound.value, nb and nb["neighborliness"], structure["coherence"].value.c_star)
+        if not reasons:
+            table = {"t": curve.value.t, "|H|(1-lambda)^t (printed)": curve.value.printed,
+                     "C_0(1-lambda)^t (proof)": curve.value.proved}
+            drawn = list(table)[1:]
+    empirical = []
+    if not runs.missing:
+        for label, s in runs.value["summaries"].items():
+            table.update({"t": s.steps, label: s.error_rate, f"{label} lo": s.error_low, f"{label} hi": s.error_high})
+            empirical.append(label)
+    if not empirical:
+        return None, [], []
+    return table, empirical, drawn
+
+
+ERROR_TITLE = "Theorem 2 against the empirical error"
+LEARNING_TITLE = "Policy accuracy and value loss"

@@ -122,7 +122,7 @@ def curves_figure(table, x, series, *, ylabel, title="", log=False, floor=None):
     floor : float, optional
         Lower limit of a logarithmic y axis.
     """
-    fig, (ax,) = _axes()
+    fig, (ax,) = _axes(width=9.0)
     for s in series:
         (line,) = ax.plot(table[x], table[s], label=s, lw=1.6)
         if f"{s} lo" in table:
@@ -135,7 +135,7 @@ def curves_figure(table, x, series, *, ylabel, title="", log=False, floor=None):
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(True, alpha=0.3, which="both" if log else "major")
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 
@@ -152,7 +152,7 @@ def error_bound_figure(table, empirical, bounds, *, floor, title=""):
         Bottom of the y axis (half a trial's worth of probability, say); zero estimates are
         drawn at that edge.
     """
-    fig, (ax,) = _axes(height=4.8)
+    fig, (ax,) = _axes(width=9.0, height=4.8)
     for s in empirical:
         (line,) = ax.plot(table["t"], table[s], label=s, lw=1.5)
         ax.fill_between(table["t"], table[f"{s} lo"], table[f"{s} hi"], color=line.get_color(), alpha=0.15, lw=0)
@@ -165,7 +165,7 @@ def error_bound_figure(table, empirical, bounds, *, floor, title=""):
     ax.set_ylabel("P[h_t != h*]")
     ax.set_title(title)
     ax.grid(True, alpha=0.3, which="both")
-    ax.legend(fontsize="small", loc="lower left")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 

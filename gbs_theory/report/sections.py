@@ -12,7 +12,8 @@ import numpy as np
 from .document import Paragraph, Preformatted, Section, Table, fmt, unavailable
 
 __all__ = ["problem_section", "structure_section", "conditions_section", "bounds_section", "verdicts_section",
-           "metadata_section", "noise_rows", "warning_blocks", "vacuity"]
+           "error_section", "learning_section", "metadata_section", "noise_rows", "warning_blocks", "vacuity",
+           "report_steps"]
 
 
 def noise_rows(noise):
@@ -158,6 +159,61 @@ def bounds_section(problem, structure, bounds, delta):
             blocks.append(Paragraph(f"For {who} Theorem 2's bound decays: lambda = {fmt(values[k]['lambda'])} > 0."))
         blocks += warning_blocks(bounds[k])
     return Section("bounds", title, tuple(blocks))
+
+
+def report_steps(n_steps):
+    """The steps shown in the tables: 0, 10, 25, 50, 100 up to ``n_steps``, and ``n_steps`` itself."""
+    return sorted({t for t in (0, 10, 25, 50, 100) if t <= n_steps} | {n_steps})
+
+
+def _interval(summary, t):
+    return f"{summary.error_rate[t]:.3f} [{summary.error_low[t]:.3f}, {summary.error_high[t]:.3f}]"
+
+
+def error_section(title, structure, report_bound, curve, runs, figure_blocks):
+    """Theorem 2's bound (printed and C_0 forms) beside the empirical ``P[h_t != h*]`` of each learner."""
+    blocks = []
+    if report_bound.missing:
+        blocks.append(Paragraph(f"Theorem 2's bound: not available yet: {report_bound.missing}."))
+    else:
+        nb = structure["neighborhood"].value
+        reasons = vacuity(report_bound.value, nb and nb["neighborliness"], structure["coherence"].value.c_star)
+        if reasons:
+            blocks.append(Paragraph("**Theorem 2 says nothing here**, so its curve is not drawn: " + "; ".join(reasons)
+                                    + ". The empirical error is shown alone."))
+        else:
+            b = curve.value
+            blocks.append(Paragraph(
+                f"Theorem 2 applies (1-neighborly, c* < 1, epsilon > 0): P[h_t != h*] <= |H|(1 - lambda)^t with "
+                f"|H| = {b.n_hypotheses}, lambda = {fmt(b.lam)}; its proof gives C_0(1 - lambda)^t with "
+                f"C_0 = (1 - p_0(h*))/p_0(h*) = {fmt(b.c0)} (claim 5)."))
+    if runs.missing:
+        blocks.append(Paragraph(f"Empirical error: not available yet: {runs.missing}."))
+    else:
+        summaries = runs.value["summaries"]
+        n_steps = int(next(iter(summaries.values())).steps[-1])
+        steps = report_steps(n_steps)
+        rows = [(label, *(_interval(s, t) for t in steps)) for label, s in summaries.items()]
+        if curve is not None and not curve.missing and curve.value.informative:
+            rows += [("bound |H|(1 - lambda)^t", *(fmt(curve.value.printed[t], 3) for t in steps)),
+                     ("bound C_0(1 - lambda)^t", *(fmt(curve.value.proved[t], 3) for t in steps))]
+        blocks.append(Table(("P[h_t != h*] [95% Wilson]", *(f"t = {t}" for t in steps)), rows,
+                            caption=f"{next(iter(summaries.values())).n_trials} trials per learner."))
+        blocks += warning_blocks(runs)
+    blocks += figure_blocks
+    available = not (report_bound.missing and runs.missing)
+    return Section("error", title, tuple(blocks), available)
+
+
+def learning_section(title, summaries, figure_blocks, n_steps):
+    """Mean policy accuracy and value loss of each learner at a few steps, and their curves."""
+    steps = report_steps(n_steps)
+    rows = [(label, *(f"{fmt(s.accuracy[t], 4)} / {fmt(s.value_loss[t], 3)}" for t in steps))
+            for label, s in summaries.items()]
+    table = Table(("accuracy (x n. states) / value loss", *(f"t = {t}" for t in steps)), rows,
+                  caption="Accuracy: states where the learner's greedy policy is optimal for r*; value loss: "
+                          "mean over states of V*(x) - V^pi(x) under r*.")
+    return Section("learning", title, (table, *figure_blocks))
 
 
 def metadata_section(metadata):
