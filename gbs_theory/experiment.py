@@ -1,0 +1,502 @@
+"""Monte-Carlo runs of query strategies against a simulated noisy expert (the paper's Section 4).
+
+:func:`run_experiment` runs ``n_trials`` independent trials of ``n_steps`` queries for
+each strategy and records, per trial and step, the query, the answer, whether the MAP
+hypothesis is ``h*``, the policy accuracy and the value loss of the learner's policy,
+and the time spent.
+
+Reproducibility. Trial ``i`` draws everything (the strategy's random choices, the
+expert's answers) from its own stream ``gbs_theory._rng.spawn(seed, n)[i]``, which
+depends on ``seed`` and ``i`` only: results do not depend on the number of workers, the
+batch size, or the number of trials asked for. Every strategy's trial ``i`` starts from
+the same stream (common random numbers across strategies).
+
+Speed. A batch of trials is simulated together: one product gives W for all of them
+(:mod:`gbs_theory.belief`), and the per-trial metrics are table look-ups, computed once
+per hypothesis.
+
+Resuming. With ``directory``, each batch is written atomically (a temporary file, then
+``os.replace``) as soon as it finishes, under a folder keyed by a fingerprint of the
+problem, the noise, ``n_steps``, ``seed`` and the strategy's parameters; a rerun loads the
+finished trials and computes only the missing ones.
+"""
+
+import hashlib
+import json
+import numbers
+import os
+import tempfile
+import time
+from dataclasses import dataclass, fields, is_dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ._rng import spawn
+from ._validation import check_scalar, fail
+from .belief import Beliefs
+from .expert import NoisyExpert
+from .hypotheses import HypothesisSpace
+from .mdp import FiniteMDP
+from .noise import NoiseModel
+from .problem import Problem
+from .solve import q_values
+from .strategies.base import STOP, QueryStrategy
+from .strategies.emg import policy_values
+from .summary import summarize
+
+__all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics"]
+
+_PER_STEP = ("state", "cell", "reward_query", "action", "reward_value", "time")
+_PER_STEP_AND_PRIOR = ("map_correct", "accuracy", "value_loss")
+
+
+@dataclass(frozen=True, eq=False)
+class TrialRecords:
+    """What happened in the trials of one strategy. Query arrays are (n_trials, n_steps);
+    the three metrics are (n_trials, n_steps + 1), column 0 being the prior.
+
+    Attributes
+    ----------
+    state : ndarray of int64
+        The state queried: for an action query, the first state of the cell (its
+        representative); ``-1`` after the strategy stopped.
+    cell : ndarray of int64
+        Its cell; ``-1`` after a stop.
+    reward_query : ndarray of bool
+        Whether the query asked for a reward.
+    action : ndarray of int64
+        The expert's answer to an action query; ``-1`` for reward queries and stops.
+    reward_value : ndarray of float64
+        The expert's answer to a reward query; NaN otherwise.
+    time : ndarray of float64
+        Seconds per step, the wall time of the batch's step divided by its size.
+    map_correct : ndarray of bool
+        Whether ``h*`` is the unique MAP hypothesis (a tie at the top is an error).
+    accuracy : ndarray of int64
+        Number of states where the learner's policy is optimal for ``r*``.
+    value_loss : ndarray of float64
+        ``mean_x [V*(x) - V^pi(x)]`` under ``r*``: the loss of the learner's policy averaged
+        uniformly over the states (a uniform start distribution).
+    """
+
+    state: np.ndarray
+    cell: np.ndarray
+    reward_query: np.ndarray
+    action: np.ndarray
+    reward_value: np.ndarray
+    time: np.ndarray
+    map_correct: np.ndarray
+    accuracy: np.ndarray
+    value_loss: np.ndarray
+
+    @property
+    def n_trials(self):
+        return self.state.shape[0]
+
+    def summary(self, confidence=0.95):
+        """A :class:`~gbs_theory.summary.Summary`: P[h_t != h*] with Wilson intervals, mean curves."""
+        return summarize(self.map_correct, self.accuracy, self.value_loss, confidence)
+
+    def _arrays(self):
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+@dataclass(frozen=True, eq=False)
+class ExperimentResult:
+    """The records of every strategy of one :func:`run_experiment` call.
+
+    Attributes
+    ----------
+    records : dict of str to TrialRecords
+        By strategy name, in the order given.
+    n_computed : dict of str to int
+        How many trials were computed by this call (the others were loaded).
+    directory : Path or None
+        Where the batches are stored.
+    """
+
+    records: dict
+    n_computed: dict
+    directory: Path = None
+
+    def summary(self, name, confidence=0.95):
+        """The :class:`~gbs_theory.summary.Summary` of strategy ``name``."""
+        return self.records[name].summary(confidence)
+
+
+def learner_policies(hs):
+    """The learner's deterministic policy for each hypothesis: the lowest-index action of ``A_h(x)``; (K, X).
+
+    The learner acts on its MAP hypothesis ``hhat_t`` (the output of Algorithms 1-3); with
+    several optimal actions it takes the first, a fixed documented rule.
+    """
+    return np.argmax(hs.signs > 0, axis=2)[:, hs.cell_of_state]
+
+
+def policy_metrics(problem):
+    """Accuracy and value loss under ``r*`` of every hypothesis's policy (:func:`learner_policies`).
+
+    Returns
+    -------
+    accuracy : ndarray of int64, shape (K,)
+        ``|{x : pi_k(x) in A*(x)}|``.
+    value_loss : ndarray of float64, shape (K,)
+        ``mean_x [V*(x) - V^{pi_k}(x)]`` under ``r*``.
+    """
+    hs, mdp = problem.hypotheses, problem.mdp
+    policies = learner_policies(hs)
+    optimal = problem.true_optimal_sets()
+    accuracy = optimal[np.arange(hs.n_states)[None, :], policies].sum(axis=1)
+    r_star = problem.true_reward[None]
+    if r_star.ndim == 2:
+        r_star = np.broadcast_to(r_star[:, :, None], r_star.shape + (mdp.n_actions,))
+    v_star = q_values(mdp, r_star)[0].max(axis=1)
+    distinct, inverse = np.unique(policies, axis=0, return_inverse=True)
+    values = np.stack([policy_values(mdp, r_star, pi)[0] for pi in distinct])
+    loss = (v_star[None, :] - values).mean(axis=1)[inverse.ravel()]
+    return accuracy.astype(np.int64), loss
+
+
+@dataclass(frozen=True, eq=False)
+class _Setup:
+    """Everything a batch of trials needs, shipped once to each worker."""
+
+    problem: Problem
+    atoms: HypothesisSpace
+    atom_hypothesis: np.ndarray
+    rewards: np.ndarray
+    noise: NoiseModel
+    expert: NoisyExpert
+    sigma_hat: float
+    accuracy: np.ndarray
+    value_loss: np.ndarray
+    n_steps: int
+    seed: int
+
+
+def _reward_atoms(problem):
+    """The space the beliefs live on, with one reward per hypothesis when rewards are queried.
+
+    Action answers cannot tell apart rewards merged into one hypothesis; reward answers
+    can. So for reward queries the belief is kept over the input rewards themselves (an
+    unmerged copy of the space, with repeated sign rows), and aggregated to hypotheses
+    for the MAP.
+    """
+    hs = problem.hypotheses
+    if problem.rewards.ndim != 2:
+        fail("problem", "run_experiment", "have state rewards (K, X) for reward queries",
+             f"rewards of shape {problem.rewards.shape}")
+    if all(len(s) == 1 for s in hs.sources):
+        order = np.array([s[0] for s in hs.sources])
+        return hs, np.arange(hs.n_hypotheses), problem.rewards[order]
+    hoi = hs.hypothesis_of_input
+    atoms = HypothesisSpace(signs=hs.signs[hoi], prior=problem.prior, cell_of_state=hs.cell_of_state,
+                            cells=hs.cells, sources=tuple(np.array([j]) for j in range(hoi.size)),
+                            hypothesis_of_input=np.arange(hoi.size))
+    return atoms, hoi, problem.rewards
+
+
+def _simulate(setup, strategy, start, stop):
+    """Trials ``start .. stop - 1`` of one strategy; returns a dict of arrays."""
+    T, S = stop - start, setup.n_steps
+    rngs = np.array(spawn(setup.seed, stop)[start:stop], dtype=object)
+    hs = setup.atoms
+    beliefs = Beliefs.from_prior(hs, T, setup.rewards)
+    out = {"state": np.full((T, S), -1, dtype=np.int64), "cell": np.full((T, S), -1, dtype=np.int64),
+           "reward_query": np.zeros((T, S), dtype=bool), "action": np.full((T, S), -1, dtype=np.int64),
+           "reward_value": np.full((T, S), np.nan), "time": np.zeros((T, S)),
+           "map_correct": np.zeros((T, S + 1), dtype=bool), "accuracy": np.zeros((T, S + 1), dtype=np.int64),
+           "value_loss": np.zeros((T, S + 1))}
+    _record_metrics(setup, beliefs, out, 0)
+    rows = np.arange(T)
+    for t in range(S):
+        tic = time.perf_counter()
+        q = strategy.select_batch(beliefs, list(rngs))
+        asks_action = (q.index != STOP) & ~q.reward
+        asks_reward = (q.index != STOP) & q.reward
+        log_p = beliefs.log_probabilities.copy()
+        if asks_action.any():
+            r, cells = rows[asks_action], q.index[asks_action]
+            actions = setup.expert.answer_actions(cells, rngs[r])
+            log_p[r] = Beliefs(hs, log_p[r], setup.rewards).update(cells, actions, setup.noise).log_probabilities
+            out["cell"][r, t], out["state"][r, t], out["action"][r, t] = cells, hs.representatives[cells], actions
+        if asks_reward.any():
+            r, states = rows[asks_reward], q.index[asks_reward]
+            values = setup.expert.answer_rewards(states, rngs[r])
+            log_p[r] = Beliefs(hs, log_p[r], setup.rewards).update_reward(states, values,
+                                                                          setup.sigma_hat).log_probabilities
+            out["cell"][r, t], out["state"][r, t] = hs.cell_of_state[states], states
+            out["reward_query"][r, t], out["reward_value"][r, t] = True, values
+        beliefs = Beliefs(hs, log_p, setup.rewards)
+        _record_metrics(setup, beliefs, out, t + 1)
+        out["time"][:, t] = (time.perf_counter() - tic) / T
+    return out
+
+
+def _record_metrics(setup, beliefs, out, t):
+    log_p = beliefs.log_probabilities
+    if setup.atom_hypothesis.size != setup.problem.hypotheses.n_hypotheses or not np.array_equal(
+            setup.atom_hypothesis, np.arange(setup.atom_hypothesis.size)):
+        p = np.zeros((log_p.shape[0], setup.problem.hypotheses.n_hypotheses))
+        np.add.at(p.T, setup.atom_hypothesis, np.exp(log_p).T)
+        with np.errstate(divide="ignore"):
+            log_p = np.log(p)
+    best = log_p.argmax(axis=1)
+    h_star = setup.problem.true_hypothesis
+    unique_top = (log_p >= log_p[:, [h_star]]).sum(axis=1) == 1
+    out["map_correct"][:, t] = (best == h_star) & unique_top
+    out["accuracy"][:, t] = setup.accuracy[best]
+    out["value_loss"][:, t] = setup.value_loss[best]
+
+
+def _fingerprint(obj, h):
+    """Feed a stable description of ``obj`` (arrays by content) into the hash ``h``."""
+    if isinstance(obj, np.ndarray):
+        h.update(f"array{obj.shape}{obj.dtype.str}".encode())
+        h.update(np.ascontiguousarray(obj).tobytes())
+    elif isinstance(obj, FiniteMDP):
+        h.update(f"mdp{obj.gamma!r}".encode())
+        _fingerprint(obj.dense_transitions() if obj.next_state is None else obj.next_state, h)
+    elif is_dataclass(obj) and not isinstance(obj, type):
+        h.update(type(obj).__name__.encode())
+        for f in fields(obj):
+            h.update(f.name.encode())
+            _fingerprint(getattr(obj, f.name), h)
+    elif isinstance(obj, dict):
+        for k in sorted(obj, key=str):
+            h.update(str(k).encode())
+            _fingerprint(obj[k], h)
+    elif isinstance(obj, (list, tuple)):
+        h.update(f"seq{len(obj)}".encode())
+        for v in obj:
+            _fingerprint(v, h)
+    else:
+        h.update(repr(obj).encode())
+
+
+def _digest(*objs):
+    h = hashlib.sha256()
+    for o in objs:
+        _fingerprint(o, h)
+    return h.hexdigest()[:16]
+
+
+def _problem_key(problem):
+    return (problem.name, problem.mdp, problem.rewards, problem.prior, problem.true_reward_index)
+
+
+def _save_batch(folder, start, stop, arrays):
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+    with os.fdopen(fd, "wb") as f:
+        np.savez(f, **arrays)
+    os.replace(tmp, folder / f"trials_{start:07d}_{stop:07d}.npz")
+
+
+def _load_batches(folder):
+    """Finished batches as ``{(start, stop): arrays}``."""
+    found = {}
+    if folder is None or not folder.is_dir():
+        return found
+    for path in sorted(folder.glob("trials_*_*.npz")):
+        start, stop = (int(s) for s in path.stem.split("_")[1:])
+        with np.load(path) as data:
+            found[(start, stop)] = {k: data[k] for k in data.files}
+    return found
+
+
+def _missing_batches(done, n_trials, batch_size):
+    covered = np.zeros(n_trials, dtype=bool)
+    for start, stop in done:
+        covered[start:min(stop, n_trials)] = True
+    batches = []
+    i = 0
+    while i < n_trials:
+        if covered[i]:
+            i += 1
+            continue
+        j = i
+        while j < n_trials and not covered[j] and j - i < batch_size:
+            j += 1
+        batches.append((i, j))
+        i = j
+    return batches
+
+
+def _assemble(batches, n_trials):
+    out = {}
+    for (start, stop), arrays in sorted(batches.items()):
+        for k, v in arrays.items():
+            if k not in out:
+                out[k] = np.empty((n_trials,) + v.shape[1:], dtype=v.dtype)
+            stop_here = min(stop, n_trials)
+            if start < stop_here:
+                out[k][start:stop_here] = v[:stop_here - start]
+    return TrialRecords(**{k: out[k] for k in _PER_STEP + _PER_STEP_AND_PRIOR})
+
+
+def _run_task(setup, strategy, start, stop):
+    return start, stop, _simulate(setup, strategy, start, stop)
+
+
+def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, noise=None, sigma=None,
+                   sigma_hat=None, directory=None, batch_size=50, n_jobs=1, client=None, progress=False):
+    """Run every strategy for ``n_trials`` trials of ``n_steps`` queries against a noisy expert.
+
+    Parameters
+    ----------
+    problem : Problem
+    strategies : QueryStrategy, sequence of QueryStrategy, or dict of str to QueryStrategy
+        Named by their ``name`` unless given as a dict.
+    n_trials, n_steps : int
+        The paper's protocol is 200 x 100 (Section 4.1).
+    seed : int
+        The root of the trials' streams (module notes).
+    noise : NoiseModel, optional
+        The expert's and the learner's noise; ``problem.noise`` by default.
+    sigma : float, optional
+        The expert's reward noise (eq. 11); required when a strategy asks for rewards.
+    sigma_hat : float, optional
+        The learner's ``sigmahat >= sigma``; defaults to ``sigma``.
+    directory : str or Path, optional
+        Where to store finished batches and resume from.
+    batch_size : int, default 50
+        Trials simulated together (and stored per file).
+    n_jobs : int, default 1
+        Local worker processes (joblib); ``1`` runs in this process.
+    client : dask.distributed.Client, optional
+        Run the batches on this Dask cluster instead (``n_jobs`` is then ignored).
+    progress : bool, default False
+        Show a progress bar over the batches (tqdm).
+
+    Returns
+    -------
+    ExperimentResult
+
+    Raises
+    ------
+    InvalidInputError
+        On a problem, strategy or count of the wrong kind, reward queries without
+        ``sigma`` or state rewards.
+    """
+    owner = "run_experiment"
+    if not isinstance(problem, Problem):
+        fail("problem", owner, "be a Problem", f"an object of type {type(problem).__name__}")
+    named = _named_strategies(strategies, owner)
+    n_trials = check_scalar(n_trials, "n_trials", owner, kind=numbers.Integral, low=1)
+    n_steps = check_scalar(n_steps, "n_steps", owner, kind=numbers.Integral, low=0)
+    seed = check_scalar(seed, "seed", owner, kind=numbers.Integral, low=0)
+    batch_size = check_scalar(batch_size, "batch_size", owner, kind=numbers.Integral, low=1)
+    n_jobs = check_scalar(n_jobs, "n_jobs", owner, kind=numbers.Integral, low=1)
+    noise = problem.noise if noise is None else noise
+    if not isinstance(noise, NoiseModel):
+        fail("noise", owner, "be a NoiseModel", f"an object of type {type(noise).__name__}")
+    wants_rewards = any(s.feedback != "action" for s in named.values())
+    if sigma is not None:
+        sigma = check_scalar(sigma, "sigma", owner, low=0.0, low_inclusive=False)
+    if wants_rewards and sigma is None:
+        fail("sigma", owner, "be given (the expert's reward noise, eq. 11) when a strategy asks for rewards", "None")
+    sigma_hat = sigma if sigma_hat is None else check_scalar(sigma_hat, "sigma_hat", owner, low=0.0,
+                                                             low_inclusive=False)
+    if wants_rewards:
+        atoms, atom_hypothesis, rewards = _reward_atoms(problem)
+    else:
+        atoms, atom_hypothesis, rewards = problem.hypotheses, np.arange(problem.hypotheses.n_hypotheses), None
+    accuracy, value_loss = policy_metrics(problem)
+    expert = NoisyExpert.from_problem(problem, noise=noise, sigma=sigma)
+    setup = _Setup(problem, atoms, atom_hypothesis, rewards, noise, expert, sigma_hat, accuracy, value_loss,
+                   n_steps, seed)
+    root = None if directory is None else Path(directory) / f"{problem.name}-{_digest(_problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)}"
+    tasks, done, folders = [], {}, {}
+    for name, strategy in named.items():
+        folder = None if root is None else root / f"{_safe(name)}-{_digest(strategy)}"
+        folders[name] = folder
+        done[name] = _load_batches(folder)
+        bound = strategy.bind(problem, noise, sigma_hat)
+        tasks += [(name, bound, a, b) for a, b in _missing_batches(done[name], n_trials, batch_size)]
+    if root is not None:
+        root.mkdir(parents=True, exist_ok=True)
+        _write_description(root, problem, noise, sigma, sigma_hat, n_steps, seed, named, folders)
+    n_computed = {name: 0 for name in named}
+    for name, start, stop, arrays in _execute(setup, tasks, n_jobs, client, progress):
+        done[name][(start, stop)] = arrays
+        n_computed[name] += stop - start
+        if folders[name] is not None:
+            _save_batch(folders[name], start, stop, arrays)
+    records = {name: _assemble(done[name], n_trials) for name in named}
+    return ExperimentResult(records=records, n_computed=n_computed, directory=root)
+
+
+def _execute(setup, tasks, n_jobs, client, progress):
+    """Yield ``(name, start, stop, arrays)`` for every task as it finishes."""
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=len(tasks), disable=not progress, desc="batches")
+    names = [t[0] for t in tasks]
+    if client is not None:
+        from dask.distributed import as_completed
+
+        setup_future = client.scatter(setup, broadcast=True)
+        futures = {client.submit(_run_task, setup_future, s, a, b, pure=False): n for n, s, a, b in tasks}
+        for future in as_completed(futures):
+            start, stop, arrays = future.result()
+            bar.update()
+            yield futures[future], start, stop, arrays
+    elif n_jobs == 1 or len(tasks) <= 1:
+        for name, s, a, b in tasks:
+            _, _, arrays = _run_task(setup, s, a, b)
+            bar.update()
+            yield name, a, b, arrays
+    else:
+        from joblib import Parallel, delayed
+
+        parallel = Parallel(n_jobs=n_jobs, return_as="generator")
+        for name, (start, stop, arrays) in zip(names, parallel(delayed(_run_task)(setup, s, a, b)
+                                                               for _, s, a, b in tasks)):
+            bar.update()
+            yield name, start, stop, arrays
+    bar.close()
+
+
+def _named_strategies(strategies, owner):
+    if isinstance(strategies, QueryStrategy):
+        strategies = [strategies]
+    if isinstance(strategies, dict):
+        named = dict(strategies)
+    else:
+        try:
+            items = list(strategies)
+        except TypeError:
+            fail("strategies", owner, "be a QueryStrategy, a sequence of them or a dict of them",
+                 f"an object of type {type(strategies).__name__}")
+        named = {}
+        for s in items:
+            name = getattr(s, "name", None)
+            if name in named:
+                fail("strategies", owner, "have distinct names (pass a dict to name them)", repr(name))
+            named[name] = s
+    if not named:
+        fail("strategies", owner, "hold at least one strategy", "none")
+    for name, s in named.items():
+        if not isinstance(s, QueryStrategy):
+            fail("strategies", owner, "hold QueryStrategy objects", f"{type(s).__name__} under {name!r}")
+    return named
+
+
+def _safe(name):
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in str(name))
+
+
+def _write_description(root, problem, noise, sigma, sigma_hat, n_steps, seed, named, folders):
+    path = root / "experiment.json"
+    if path.exists():
+        return
+    text = json.dumps({"problem": problem.name, "params": {k: repr(v) for k, v in problem.params.items()},
+                       "noise": repr(noise), "sigma": sigma, "sigma_hat": sigma_hat, "n_steps": n_steps,
+                       "seed": seed, "strategies": {n: {"repr": repr(s), "folder": folders[n].name}
+                                                     for n, s in named.items()}}, indent=1)
+    fd, tmp = tempfile.mkstemp(dir=root, suffix=".tmp")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
