@@ -1,13 +1,13 @@
 """Compiled kernels (numba) for the hot loops of exact MDP solution.
 
 Kept apart so that importing gbs_theory does not compile anything; the first call
-compiles (about a second) and the result is cached on disk.
+compiles (a few seconds) and the result is cached on disk.
 """
 
 import numba as nb
 import numpy as np
 
-__all__ = ["policy_iteration_deterministic", "evaluate_functional_graph"]
+__all__ = ["policy_iteration_deterministic", "optimal_sets_deterministic", "evaluate_functional_graph"]
 
 
 @nb.njit(cache=True, nogil=True)
@@ -54,53 +54,126 @@ def evaluate_functional_graph(succ, r, gamma, V, state, stack):
             state[y] = 2
 
 
-@nb.njit(cache=True, parallel=True)
-def policy_iteration_deterministic(next_state, R, gamma, tau, max_iter, Q, iters):
-    """Policy iteration for each reward of ``R`` (K, X, A) on a deterministic MDP.
+@nb.njit(cache=True, nogil=True)
+def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, V, Qk, policy, succ, r, state, stack):
+    """Policy iteration for one reward ``Rk`` (X, A) of a deterministic MDP.
 
-    Writes ``Q`` (K, X, A) and the number of improvement rounds per reward in ``iters``
-    (``-1`` when it did not stabilise). An action is switched only when it beats the
-    current one by more than ``tau[k]``.
+    Writes the values of the last policy evaluated in ``V`` (X,) and its Q-values
+    ``Qk = Rk + gamma * V[next_state]`` in ``Qk`` (X, A), computed by the last improvement
+    round (which, when it changes nothing, is the answer). Returns the number of
+    improvement rounds, or ``-1`` if the policy still changed after ``max_iter`` rounds.
+    An action replaces the current one only when it is better by more than
+    ``tau = rtol * max|Rk| / (1 - gamma)``. ``policy``, ``succ``, ``r``, ``state`` and
+    ``stack`` are scratch arrays of length X.
+    """
+    X, A = Rk.shape
+    scale = 0.0
+    for x in range(X):
+        for a in range(A):
+            scale = max(scale, abs(Rk[x, a]))
+    tau = rtol * scale / (1.0 - gamma)
+    for x in range(X):
+        best = 0
+        for a in range(1, A):
+            if Rk[x, a] > Rk[x, best]:
+                best = a
+        policy[x] = best
+    n = 0
+    changed = True
+    while n < max_iter:
+        for x in range(X):
+            succ[x] = next_state[x, policy[x]]
+            r[x] = Rk[x, policy[x]]
+        evaluate_functional_graph(succ, r, gamma, V, state, stack)
+        changed = False
+        for x in range(X):
+            cur = r[x] + gamma * V[succ[x]]
+            best = policy[x]
+            q_best = cur
+            for a in range(A):
+                q = Rk[x, a] + gamma * V[next_state[x, a]]
+                Qk[x, a] = q
+                if q > q_best:
+                    best = a
+                    q_best = q
+            if q_best > cur + tau:
+                policy[x] = best
+                changed = True
+        n += 1
+        if not changed:
+            break
+    return -1 if changed else n
+
+
+@nb.njit(cache=True, parallel=True)
+def policy_iteration_deterministic(next_state, R, gamma, rtol, max_iter, n_chunks, Q, iters):
+    """Exact ``Q`` (K, X, A) of every reward of ``R`` (K, X, A) on a deterministic MDP.
+
+    ``Q[k, x, a] = R[k, x, a] + gamma * V_k[next_state[x, a]]``, ``V_k`` the values of the
+    final policy of :func:`_policy_iteration_one`; ``iters[k]`` its number of rounds
+    (``-1``: not stabilised, ``Q`` is then that of the last policy evaluated). Rewards are
+    dealt round-robin to ``n_chunks`` parallel workers (one per thread), each with its own
+    scratch arrays.
     """
     K, X, A = R.shape
-    for k in nb.prange(K):
-        policy = np.empty(X, dtype=np.int64)
-        succ = np.empty(X, dtype=np.int64)
-        r = np.empty(X)
-        V = np.empty(X)
-        state = np.empty(X, dtype=np.int8)
-        stack = np.empty(X, dtype=np.int64)
-        for x in range(X):
-            best = 0
-            for a in range(1, A):
-                if R[k, x, a] > R[k, x, best]:
-                    best = a
-            policy[x] = best
-        n = 0
-        while n < max_iter:
+    for c in nb.prange(n_chunks):
+        V, policy, succ, r, state, stack = _scratch(X)
+        for k in range(c, K, n_chunks):
+            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, V, Q[k],
+                                             policy, succ, r, state, stack)
+
+
+@nb.njit(cache=True, parallel=True)
+def optimal_sets_deterministic(next_state, R, gamma, rtol, max_iter, atol, set_rtol, n_chunks, sets, iters):
+    """Optimal action sets (K, X, A) of every reward of ``R`` without storing all of ``Q``.
+
+    Bit for bit the sets that ``optimal_action_sets`` computes from the ``Q`` of
+    :func:`policy_iteration_deterministic`: ``a`` is optimal in ``x`` when
+    ``Q[x, a] >= max_b Q[x, b] - (atol + set_rtol * max_{y, b} |Q[y, b]|)``. Each thread
+    keeps one reward's ``Q`` (X, A) in a scratch array, which stays in cache.
+    """
+    K, X, A = R.shape
+    for c in nb.prange(n_chunks):
+        V, policy, succ, r, state, stack = _scratch(X)
+        Qk = np.empty((X, A))
+        for k in range(c, K, n_chunks):
+            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, V, Qk,
+                                             policy, succ, r, state, stack)
+            scale = 0.0
             for x in range(X):
-                succ[x] = next_state[x, policy[x]]
-                r[x] = R[k, x, policy[x]]
-            evaluate_functional_graph(succ, r, gamma, V, state, stack)
-            changed = False
-            for x in range(X):
-                best = policy[x]
-                q_best = R[k, x, best] + gamma * V[next_state[x, best]]
-                cur = q_best
                 for a in range(A):
-                    q = R[k, x, a] + gamma * V[next_state[x, a]]
-                    if q > q_best:
-                        best = a
-                        q_best = q
-                if q_best > cur + tau[k]:
-                    policy[x] = best
-                    changed = True
-            n += 1
-            if not changed:
-                break
-        # -1 marks a policy still changing after max_iter rounds; Q is then that of the
-        # last policy evaluated.
-        iters[k] = -1 if changed else n
+                    scale = max(scale, abs(Qk[x, a]))
+            slack = atol + set_rtol * scale
+            for x in range(X):
+                best = Qk[x, 0]
+                for a in range(1, A):
+                    best = max(best, Qk[x, a])
+                for a in range(A):
+                    sets[k, x, a] = Qk[x, a] >= best - slack
+
+
+@nb.njit(cache=True, nogil=True)
+def _scratch(X):
+    """The per-thread scratch arrays of :func:`_policy_iteration_one`."""
+    return (np.empty(X), np.empty(X, dtype=np.int64), np.empty(X, dtype=np.int64), np.empty(X),
+            np.empty(X, dtype=np.int8), np.empty(X, dtype=np.int64))
+
+
+@nb.njit(cache=True, nogil=True)
+def pack_state_keys(sets):
+    """The optimal sets of each state across all inputs, packed into bytes.
+
+    ``sets`` (K, X, A) bool; returns ``keys`` (X, ceil(K * A / 8)) uint8 whose row ``x``
+    holds the bits ``sets[k, x, a]`` in the order ``k * A + a``, most significant first:
+    two states get equal rows exactly when every input gives them the same optimal set.
+    Reading ``sets`` in storage order avoids the strided transpose ``numpy`` would make.
+    """
+    K, X, A = sets.shape
+    keys = np.zeros((X, (K * A + 7) // 8), dtype=np.uint8)
+    for k in range(K):
         for x in range(X):
             for a in range(A):
-                Q[k, x, a] = R[k, x, a] + gamma * V[next_state[x, a]]
+                if sets[k, x, a]:
+                    bit = k * A + a
+                    keys[x, bit >> 3] |= np.uint8(128 >> (bit & 7))
+    return keys

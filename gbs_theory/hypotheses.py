@@ -14,18 +14,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validation import check_array, check_probability_vector, fail
-from .solve import optimal_action_sets, q_values
+from .solve import solve_optimal_sets
 
 __all__ = ["HypothesisSpace"]
 
 
-def _rows_first_appearance(table):
-    """Group equal rows of a 2-D bool array; groups numbered in order of first appearance.
+def _rows_first_appearance(packed):
+    """Group equal rows of a 2-D uint8 array; groups numbered in order of first appearance.
 
     Returns ``(first, inverse)``: ``first[g]`` is the first row of group ``g`` and
     ``inverse[j]`` the group of row ``j``.
     """
-    packed = np.ascontiguousarray(np.packbits(table, axis=1))
+    packed = np.ascontiguousarray(packed)
     keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
     _, first_sorted, inverse_sorted = np.unique(keys, return_index=True, return_inverse=True)
     order = np.argsort(first_sorted, kind="stable")
@@ -111,7 +111,8 @@ class HypothesisSpace:
 
         Solves the MDP exactly for every reward (:func:`~gbs_theory.q_values`), takes the
         optimal sets with tie tolerances ``atol``, ``rtol``
-        (:func:`~gbs_theory.optimal_action_sets`), then merges and partitions.
+        (:func:`~gbs_theory.optimal_action_sets`), then merges and partitions. Both steps
+        run fused (:func:`~gbs_theory.solve.solve_optimal_sets`, same sets bit for bit).
 
         Parameters
         ----------
@@ -121,24 +122,27 @@ class HypothesisSpace:
         atol, rtol : float
             Tie tolerances of :func:`~gbs_theory.optimal_action_sets`.
         """
-        sets = optimal_action_sets(q_values(mdp, rewards), atol=atol, rtol=rtol)
+        sets = solve_optimal_sets(mdp, rewards, atol=atol, rtol=rtol)
         return cls.from_optimal_sets(sets, prior)
 
     @classmethod
     def _build(cls, sets, prior, owner, name):
         K_in, X, A = sets.shape
-        empty = ~sets.any(axis=2)
+        empty = ~sets[:, :, 0]
+        for a in range(1, A):  # faster than any(axis=2) over a short last axis
+            empty &= ~sets[:, :, a]
         if empty.any():
             k, x = (int(i) for i in np.argwhere(empty)[0])
             fail(name, owner, "have at least one optimal action for every (k, x)", f"an empty set at (k={k}, x={x})")
         if prior is not None:
             prior = check_probability_vector(prior, "prior", owner, size=K_in)
-        first_h, hyp_of_input = _rows_first_appearance(sets.reshape(K_in, X * A))
-        merged = sets[first_h]
+        from ._kernels import pack_state_keys
+
+        first_h, hyp_of_input = _rows_first_appearance(np.packbits(sets.reshape(K_in, X * A), axis=1))
+        merged = np.ascontiguousarray(sets[first_h])
         K = merged.shape[0]
-        by_state = np.ascontiguousarray(merged.transpose(1, 0, 2)).reshape(X, K * A)
-        first_x, cell_of_state = _rows_first_appearance(by_state)
-        signs = (2 * merged[:, first_x, :].astype(np.int8) - 1).astype(np.int8)
+        first_x, cell_of_state = _rows_first_appearance(pack_state_keys(merged))
+        signs = merged[:, first_x, :].view(np.int8) * np.int8(2) - np.int8(1)
         if prior is None:
             p = np.full(K, 1.0 / K)
         else:

@@ -18,7 +18,7 @@ from ._validation import check_array, check_finite, check_scalar, fail
 from .errors import ConvergenceWarning
 from .mdp import FiniteMDP
 
-__all__ = ["q_values", "bellman_residual", "optimal_action_sets", "as_state_action_rewards"]
+__all__ = ["q_values", "solve_optimal_sets", "bellman_residual", "optimal_action_sets", "as_state_action_rewards"]
 
 
 
@@ -101,22 +101,83 @@ def q_values(mdp, rewards, *, rtol=1e-12, max_iter=10_000):
     R = as_state_action_rewards(mdp, rewards)
     rtol = check_scalar(rtol, "rtol", "q_values", low=0.0)
     max_iter = check_scalar(max_iter, "max_iter", "q_values", kind=numbers.Integral, low=1)
-    gamma = mdp.gamma
-    tau = rtol * np.abs(R).reshape(R.shape[0], -1).max(axis=1) / (1.0 - gamma)
     if mdp.is_deterministic:
         from ._kernels import policy_iteration_deterministic
 
         Q = np.empty(R.shape)
         iters = np.zeros(R.shape[0], dtype=np.int64)
-        policy_iteration_deterministic(mdp.next_state, R, gamma, tau, max_iter, Q, iters)
+        policy_iteration_deterministic(mdp.next_state, R, mdp.gamma, rtol, max_iter, _n_workers(R), Q, iters)
         converged = iters >= 0
     else:
-        Q, converged = _policy_iteration_stochastic(mdp, R, tau, max_iter)
-    if not converged.all():
-        warnings.warn(f"q_values: policy iteration did not stabilise within max_iter={max_iter} rounds "
-                      f"for {int((~converged).sum())} of {R.shape[0]} rewards; increase max_iter.",
-                      ConvergenceWarning, stacklevel=2)
+        Q, converged = _policy_iteration_stochastic(mdp, R, _improvement_threshold(mdp, R, rtol), max_iter)
+    _warn_unconverged(converged, max_iter, "q_values")
     return Q
+
+
+def solve_optimal_sets(mdp, rewards, *, atol=1e-9, rtol=1e-9, pi_rtol=1e-12, max_iter=10_000):
+    """The optimal action sets of ``mdp`` under each of ``K`` rewards, solved and thresholded at once.
+
+    Exactly ``optimal_action_sets(q_values(mdp, rewards, rtol=pi_rtol, max_iter=max_iter),
+    atol=atol, rtol=rtol)``, bit for bit. For deterministic MDPs a fused kernel thresholds
+    each reward's ``Q`` as soon as it is solved and never stores the ``(K, X, A)`` float
+    array, which is most of the time and memory of large domains (the driver: 500 rewards
+    times 16,875 x 5 state-action pairs).
+
+    Parameters
+    ----------
+    mdp : FiniteMDP
+    rewards : array_like of shape (K, X) or (K, X, A)
+    atol, rtol : float
+        Tie tolerances of :func:`optimal_action_sets`.
+    pi_rtol : float, default 1e-12
+        The improvement threshold ``rtol`` of :func:`q_values`.
+    max_iter : int, default 10000
+        Maximum number of policy-improvement rounds.
+
+    Returns
+    -------
+    ndarray of bool, shape (K, X, A)
+        Never has an empty set.
+
+    Warns
+    -----
+    ConvergenceWarning
+        If ``max_iter`` rounds did not reach a stable policy.
+    """
+    owner = "solve_optimal_sets"
+    R = as_state_action_rewards(mdp, rewards, owner=owner)
+    atol = check_scalar(atol, "atol", owner, low=0.0)
+    rtol = check_scalar(rtol, "rtol", owner, low=0.0)
+    pi_rtol = check_scalar(pi_rtol, "pi_rtol", owner, low=0.0)
+    max_iter = check_scalar(max_iter, "max_iter", owner, kind=numbers.Integral, low=1)
+    if not mdp.is_deterministic:
+        return optimal_action_sets(q_values(mdp, R, rtol=pi_rtol, max_iter=max_iter), atol=atol, rtol=rtol)
+    from ._kernels import optimal_sets_deterministic
+
+    sets = np.empty(R.shape, dtype=bool)
+    iters = np.zeros(R.shape[0], dtype=np.int64)
+    optimal_sets_deterministic(mdp.next_state, R, mdp.gamma, pi_rtol, max_iter, atol, rtol, _n_workers(R), sets,
+                               iters)
+    _warn_unconverged(iters >= 0, max_iter, owner)
+    return sets
+
+
+def _n_workers(R):
+    import numba
+
+    return min(R.shape[0], numba.get_num_threads())
+
+
+def _improvement_threshold(mdp, R, rtol):
+    """``tau_k = rtol * max|r_k| / (1 - gamma)`` per reward; (K,)."""
+    return rtol * np.abs(R).reshape(R.shape[0], -1).max(axis=1) / (1.0 - mdp.gamma)
+
+
+def _warn_unconverged(converged, max_iter, owner):
+    if not converged.all():
+        warnings.warn(f"{owner}: policy iteration did not stabilise within max_iter={max_iter} rounds "
+                      f"for {int((~converged).sum())} of {converged.size} rewards; increase max_iter.",
+                      ConvergenceWarning, stacklevel=3)
 
 
 def bellman_residual(mdp, rewards, Q):

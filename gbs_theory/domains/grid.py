@@ -1,0 +1,112 @@
+"""Grid worlds: the moves shared by the grid domains, and the 19 x 10 grid of Section 4.2.
+
+Layout, used by every grid domain (puddle, trap and this one): cell ``(row, col)`` with
+row 0 at the *top*, state index ``x = row * n_cols + col``; the four actions are
+``UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3``. A move into the outer edge stops at the edge (the
+agent stays in the last cell it could reach).
+
+The grid world of Section 4.2 (paper, Fig. 9) is a 19 x 10 grid (19 columns, 10 rows)
+in which the agent must reach the top-right corner. The paper says no more; our reading:
+deterministic moves, discount 0.95, r* = 1 at the goal and 0 elsewhere (a state reward),
+and the goal is not absorbing (the agent keeps collecting its reward there by pushing
+into the corner). Figure 11 contrasts this sparse reward with a dense, shaped one
+(Ng et al. 1999); ``shaped=True`` adds the potential-based term
+``gamma * Phi(next(x, a)) - Phi(x)``, ``Phi(x) = -(Manhattan distance from x to the goal)``,
+to *every* sampled reward, turning them into dense state-action rewards whose optimal
+policies, hence H and its cells, are exactly those of the sparse ones (same prior too).
+"""
+
+import numbers
+
+import numpy as np
+
+from .._rng import as_generator
+from .._validation import check_scalar
+from ..mdp import FiniteMDP
+from ..noise import NoiseModel
+from ..problem import make_problem
+from ._rewards import sample_rewards
+
+__all__ = ["grid_world", "grid_moves", "grid_coordinates", "UP", "RIGHT", "DOWN", "LEFT", "DIRECTIONS"]
+
+UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
+DIRECTIONS = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
+"""``DIRECTIONS[a]`` is the ``(d_row, d_col)`` of action ``a``."""
+
+
+def grid_coordinates(n_rows, n_cols):
+    """``(row, col)`` of every state, two int arrays of shape (n_rows * n_cols,)."""
+    return np.divmod(np.arange(n_rows * n_cols), n_cols)
+
+
+def grid_moves(n_rows, n_cols, distance=1):
+    """Successors after moving ``distance`` cells in each direction, stopping at the edge.
+
+    Parameters
+    ----------
+    n_rows, n_cols : int
+    distance : int, default 1
+        Number of cells; a negative distance moves backwards (against the direction).
+
+    Returns
+    -------
+    ndarray of int64, shape (X, 4)
+        ``next_state[x, a]``.
+    """
+    row, col = grid_coordinates(n_rows, n_cols)
+    r = np.clip(row[:, None] + distance * DIRECTIONS[None, :, 0], 0, n_rows - 1)
+    c = np.clip(col[:, None] + distance * DIRECTIONS[None, :, 1], 0, n_cols - 1)
+    return r * n_cols + c
+
+
+def grid_world(*, rng=None, n_cols=19, n_rows=10, n_rewards=500, shaped=False, gamma=0.95, gamma_star=0.9,
+               sparsity_factor=2.0):
+    """The grid world of Section 4.2: reach the top-right corner of a 19 x 10 grid.
+
+    Parameters
+    ----------
+    rng : seed or numpy.random.Generator, optional
+        Draws the reward sample.
+    n_cols, n_rows : int, default 19 and 10
+        Width (at least 2) and height (at least 1).
+    n_rewards : int, default 500
+        Size of the reward sample, r* included.
+    shaped : bool, default False
+        Add the potential-based shaping term of the module docstring to every reward.
+    gamma : float, default 0.95
+        Discount.
+    gamma_star : float, default 0.9
+        Aggregated noise model of eq. (10) (claim 12), exact.
+    sparsity_factor : float, default 2.0
+        See :func:`~gbs_theory.domains._rewards.sample_rewards`.
+
+    Returns
+    -------
+    Problem
+        ``true_reward`` of shape (X,), or (X, 4) when ``shaped``.
+    """
+    owner = "grid_world"
+    n_cols = check_scalar(n_cols, "n_cols", owner, kind=numbers.Integral, low=2)
+    n_rows = check_scalar(n_rows, "n_rows", owner, kind=numbers.Integral, low=1)
+    gen = as_generator(rng)
+    next_state = grid_moves(n_rows, n_cols)
+    mdp = FiniteMDP.from_next_state(next_state, gamma)
+    goal = n_cols - 1
+    r_star = np.zeros(n_rows * n_cols)
+    r_star[goal] = 1.0
+    sample = sample_rewards(r_star, n_rewards, rng=gen, sparsity_factor=sparsity_factor)
+    rewards = sample.rewards
+    if shaped:
+        row, col = grid_coordinates(n_rows, n_cols)
+        phi = -(row + (n_cols - 1 - col)).astype(float)
+        rewards = rewards[:, :, None] + (gamma * phi[next_state] - phi[:, None])[None]
+    noise = NoiseModel.aggregated(gamma_star, n_actions=4)
+    description = (f"Grid world of Section 4.2: {n_cols} x {n_rows} cells, 4 deterministic moves (stopping at the "
+                   f"edge), goal at the top-right corner (not absorbing), r* = 1 at the goal; {n_rewards} rewards of "
+                   f"similar range and sparsity, prior proportional to sparsity"
+                   + ("; every reward shaped by gamma Phi(y) - Phi(x), Phi = -Manhattan distance to the goal "
+                      "(same optimal policies, dense rewards)" if shaped else "")
+                   + f"; discount {gamma}.")
+    return make_problem("grid", mdp, rewards, sample.prior, sample.true_index, noise, description,
+                        params={"n_cols": n_cols, "n_rows": n_rows, "n_rewards": n_rewards, "shaped": bool(shaped),
+                                "gamma": gamma, "gamma_star": gamma_star, "sparsity_factor": sparsity_factor})
