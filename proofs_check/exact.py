@@ -283,13 +283,22 @@ def run_distribution(inst, rule, horizon, *, c_star=None, c_hat=None, tie="unifo
     dist = {start: one}
     answers = [[(a, pa, _agree(inst, i, a)) for a, pa in enumerate(answer_probs(inst, i)) if pa != 0]
                for i in range(inst.N)]
+    memo = {}  # key -> (belief, tracked predicate, options): a posterior recurs at many t
+
+    def at(key):
+        if key not in memo:
+            p = _belief_of(inst, key)
+            memo[key] = (track is None or bool(track(p)),
+                         query_options(inst, p, rule, c_star=c_star, c_hat=c_hat, counts=counts))
+        return memo[key]
+
     yield dist
     for _ in range(horizon):
         new = {}
         for (key, stopped, ok), mass in dist.items():
-            p = _belief_of(inst, key)
-            ok_next = ok and (track is None or bool(track(p)))
-            options = [] if stopped else query_options(inst, p, rule, c_star=c_star, c_hat=c_hat, counts=counts)
+            holds, options = at(key)
+            ok_next = ok and holds
+            options = [] if stopped else options
             if not options:
                 state = (key, True, ok_next)
                 new[state] = new.get(state, 0) + mass

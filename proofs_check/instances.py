@@ -54,13 +54,18 @@ def random_signs(rng, *, K=(2, 5), N=(2, 4), A=(2, 3), assumption1=True):
             return signs
 
 
-def random_prior(rng, K, kind="random"):
-    """A rational prior: ``"uniform"``, ``"random"`` (weights 1..9) or ``"skewed"`` (tiny mass somewhere)."""
+def random_prior(rng, K, kind="random", at=None):
+    """A rational prior.
+
+    ``"uniform"``; ``"random"`` (weights 1..9); ``"tied"`` (weights 1..4, so that ties in W
+    and A* are frequent); ``"skewed"`` (weights 1..9 and a tiny mass at index ``at``, or at
+    a random index).
+    """
     if kind == "uniform":
         return tuple(Fraction(1, K) for _ in range(K))
-    w = [Fraction(int(v)) for v in rng.integers(1, 10, size=K)]
+    w = [Fraction(int(v)) for v in rng.integers(1, 5 if kind == "tied" else 10, size=K)]
     if kind == "skewed":
-        w[int(rng.integers(K))] = Fraction(1, 10 ** int(rng.integers(2, 7)))
+        w[int(rng.integers(K)) if at is None else at] = Fraction(1, 10 ** int(rng.integers(2, 7)))
     s = sum(w)
     return tuple(v / s for v in w)
 
