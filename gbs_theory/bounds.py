@@ -262,7 +262,10 @@ def initial_odds(p0_true):
     p0_true : float
         ``p_0(h*)`` in (0, 1].
     """
-    p = check_scalar(p0_true, "p0_true", "initial_odds", low=0.0, high=1.0, low_inclusive=False)
+    return _odds(check_scalar(p0_true, "p0_true", "initial_odds", low=0.0, high=1.0, low_inclusive=False))
+
+
+def _odds(p):
     return (1 - p) / p
 
 
@@ -300,11 +303,13 @@ class Theorem2Bound:
 
 
 def _check_rate_arguments(lam, n_hypotheses, p0_true, owner):
-    lam = check_scalar(lam, "lam", owner, high=1.0)
+    """``(lambda, |H|, C_0)``; ``lambda = -inf`` (from ``eps = -inf``) is allowed."""
+    if not (isinstance(lam, numbers.Real) and lam == -math.inf):
+        lam = check_scalar(lam, "lam", owner, high=1.0)
     k = check_scalar(n_hypotheses, "n_hypotheses", owner, kind=numbers.Integral, low=1)
     p = 1.0 / k if p0_true is None else check_scalar(p0_true, "p0_true", owner, low=0.0, high=1.0,
                                                        low_inclusive=False)
-    return lam, k, (1 - p) / p
+    return float(lam), k, _odds(p)
 
 
 def _decay(constant, lam, t):
@@ -325,7 +330,7 @@ def theorem2_bound(t, lam, n_hypotheses, p0_true=None):
     t : int or array_like of int, shape (T,)
         Steps ``t >= 0``.
     lam : float
-        ``lambda <= 1``.
+        ``lambda <= 1`` (``-inf`` allowed).
     n_hypotheses : int
         ``|H| >= 1``.
     p0_true : float, optional
@@ -394,7 +399,7 @@ def sample_complexity(delta, lam, n_hypotheses, p0_true=None):
     delta : float
         In (0, 1).
     lam : float
-        ``lambda <= 1`` (:func:`rate_lambda`).
+        ``lambda <= 1`` (:func:`rate_lambda`; ``-inf`` allowed).
     n_hypotheses : int
         ``|H| >= 1``.
     p0_true : float, optional
@@ -780,6 +785,7 @@ def conditions(hs, noise, true_hypothesis=None, *, c_star=None, neighborliness=N
     if not full.any() and c >= 1:
         fail("c_star", owner, "be below 1, since no hypothesis has one action optimal in every cell (claim 9)",
              repr(c))
+    c = 1.0 if full.any() else c
     if neighborliness is None:
         from .neighborhood import neighborliness as neighborliness_of
         neighborliness = neighborliness_of(hs)
@@ -788,7 +794,7 @@ def conditions(hs, noise, true_hypothesis=None, *, c_star=None, neighborliness=N
     eps_cells = np.broadcast_to(epsilon(noise), gs.shape)
     eps = float(np.min(eps_cells))
     p0 = hs.prior[h_true] if h_true is not None else hs.prior.min()
-    c0 = float((1 - p0) / p0)
+    c0 = float(_odds(p0))
     evaluated = _evaluate(hs, noise, (gs, bs, gh, bh), eps_cells, c, full, k_nb, c0, h_true, atol)
     by_key = {x.key: x for x in evaluated}
     statements = {}

@@ -211,9 +211,12 @@ def test_hand_checked_sample_complexity():
 
 
 def test_sample_complexity_is_infinite_when_lambda_is_not_positive():
-    with pytest.warns(AssumptionWarning, match="infinite"):
-        s = sample_complexity(0.1, 0.0, 10)
-    assert s.printed == s.proved == s.smallest_printed == s.smallest_proved == math.inf
+    for lam in (0.0, -0.3, -math.inf):
+        with pytest.warns(AssumptionWarning, match="infinite"):
+            s = sample_complexity(0.1, lam, 10)
+        assert s.printed == s.proved == s.smallest_printed == s.smallest_proved == math.inf
+    # betahat = 0 < beta* gives eps = lambda = -inf: the bound is |H| at t = 0 and infinite after.
+    np.testing.assert_array_equal(theorem2_bound([0, 1], -math.inf, 10).printed, [10, np.inf])
 
 
 @given(st.floats(1e-4, 1.0), st.floats(1e-6, 0.999), st.integers(1, 10_000),
@@ -289,7 +292,8 @@ def test_a_constant_hypothesis_forces_c_star_one():
     signs = np.array([[[1, -1], [1, -1]], [[1, -1], [-1, 1]]])
     hs = HypothesisSpace.from_signs(signs)
     noise = NoiseModel.per_action(beta_star=0.1, n_actions=2, beta_hat=0.2)
-    r = conditions(hs, noise, 1, c_star=1.0, neighborliness=1)
+    r = conditions(hs, noise, 1, c_star=1 - 1e-10, neighborliness=1)
+    assert r.c_star == 1.0
     c = r.condition("c_star_below_one")
     assert not c.holds and "hypothesis 0 has action 0 optimal in every cell" in c.detail
     assert r.lambda_theorem2 == 0 and r.lambda_corollary2 == 0
@@ -407,6 +411,8 @@ BAD = [
      "The 't' parameter of theorem2_bound must be a non-negative integer or a 1-D array of them; got 1.5"),
     ("bound lam", lambda: theorem2_bound(1, 1.2, 3), InvalidInputError,
      "The 'lam' parameter of theorem2_bound must satisfy lam <= 1.0; got 1.2 instead."),
+    ("bound lam nan", lambda: theorem2_bound(1, float("nan"), 3), InvalidInputError,
+     "The 'lam' parameter of theorem2_bound must be finite; got nan instead."),
     ("bound n_hypotheses", lambda: theorem2_bound(1, 0.1, 0), InvalidInputError,
      "The 'n_hypotheses' parameter of theorem2_bound must satisfy 1 <= n_hypotheses; got 0 instead."),
     ("bound p0", lambda: theorem2_bound(1, 0.1, 3, p0_true=0.0), InvalidInputError,
