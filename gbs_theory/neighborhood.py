@@ -1,0 +1,429 @@
+"""k-neighbour graphs on the cells of a hypothesis space (Definitions 1 and 2).
+
+Two cells ``X_i, X_j`` are *k-neighbours* when at most ``k`` hypotheses have different
+optimal action sets on them, ``|{h in H : A_h([x]_i) != A_h([x]_j)}| <= k``
+(``../shared/theory.md``, Section 1, Definition 1), and ``(X, H)`` is *k-neighborly* when
+the graph of k-neighbours on the cells is connected (Definition 2). Theorem 2 needs a
+1-neighborly space.
+
+The *distance* of two cells is that number of hypotheses: a Hamming distance between the
+cells' rows of optimal sets, one coordinate per hypothesis. Because the cells are the
+coarsest partition, distinct cells are at distance at least 1.
+
+Method (exact, no all-pairs scan for small k). Split the K coordinates into ``b >= k + 1``
+blocks. Two rows within distance ``k`` differ in at most ``k`` blocks, so they agree
+exactly on all blocks outside some set of ``k`` blocks (pigeonhole; multi-index hashing).
+For every set ``S`` of ``k`` blocks the cells are grouped by a hash of their row with the
+blocks of ``S`` masked; every pair of a group is a candidate, and every candidate is
+verified exactly (so hash collisions cost time, never correctness). With ``b = k + 1``
+blocks, cells that look alike (agree on a whole block while far apart) flood the groups;
+with more blocks each group must agree on more coordinates and the candidates thin out,
+at the price of ``C(b, k)`` groupings. The number of blocks is chosen by a cost model
+from the sizes of a few sample groupings (with ``b = K`` and ``k = 1`` a group holds
+exactly the pairs that differ in the masked hypothesis), and an all-pairs scan is used
+when it is cheaper (few cells, or large k). Candidates are verified in compiled code on
+bit-packed rows as they are generated, so memory stays ``O(N K)`` plus the edges.
+"""
+
+import itertools
+import math
+import numbers
+
+import networkx as nx
+import numba as nb
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from ._validation import check_scalar, fail
+from .hypotheses import HypothesisSpace
+
+__all__ = ["neighbor_graph", "is_k_neighborly", "neighborliness", "cell_distances"]
+
+# Cost model of the candidate search, in units of one exact pair verification:
+# sorting one hash key per cell (numpy argsort of N uint64), and the largest number of
+# groupings worth trying.
+_SORT_COST_PER_CELL = 4.0
+_MAX_GROUPINGS = 4096
+_SAMPLE_GROUPINGS = 3
+_METHODS = ("auto", "hashing", "all_pairs")
+
+
+
+# ---------------------------------------------------------------------------------------
+# Public functions
+
+
+def neighbor_graph(hs, k=1, *, method="auto"):
+    """The k-neighbour graph on the cells of ``hs`` (Definition 1).
+
+    Parameters
+    ----------
+    hs : HypothesisSpace
+        With K hypotheses, N cells and A actions.
+    k : int, default 1
+        The largest number of hypotheses allowed to disagree on two neighbours (``k >= 0``).
+    method : {"auto", "hashing", "all_pairs"}, default "auto"
+        ``"hashing"``: multi-index hashing (see the module docstring); ``"all_pairs"``:
+        the ``O(N^2 K)`` scan; ``"auto"`` picks the cheaper by a cost model. All three
+        return the same graph.
+
+    Returns
+    -------
+    networkx.Graph
+        Nodes ``0 .. N-1``, the cells numbered as in ``hs.cells``; an edge ``{i, j}``
+        whenever ``1 <= d(i, j) <= k``, with ``d(i, j) = |{h : A_h([x]_i) != A_h([x]_j)}|``
+        as the integer edge attribute ``distance``.
+
+    Raises
+    ------
+    InvalidInputError
+        If ``hs`` is not a HypothesisSpace, ``k`` is not an integer ``>= 0`` or ``method``
+        is not one of the three names.
+
+    Notes
+    -----
+    Exact, by multi-index hashing (see the module docstring): near linear in N for small
+    k instead of the ``O(N^2 K)`` all-pairs scan.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains.chain import chain_world
+    >>> g = neighbor_graph(chain_world(5, true_boundary=2).hypotheses, k=1)
+    >>> sorted(g.edges(data="distance"))
+    [(0, 1, 1), (1, 2, 1), (2, 3, 1), (3, 4, 1)]
+    """
+    hs, k = _check_inputs(hs, k, "neighbor_graph")
+    if method not in _METHODS:
+        fail("method", "neighbor_graph", f"be one of {', '.join(map(repr, _METHODS))}", repr(method))
+    i, j, d = _neighbor_edges(hs, k, method)
+    graph = nx.Graph()
+    graph.add_nodes_from(range(hs.n_cells))
+    graph.add_weighted_edges_from(zip(i.tolist(), j.tolist(), d.tolist()), weight="distance")
+    return graph
+
+
+def is_k_neighborly(hs, k):
+    """Whether ``(X, H)`` is k-neighborly: the k-neighbour graph is connected (Definition 2).
+
+    Parameters
+    ----------
+    hs : HypothesisSpace
+    k : int
+        ``k >= 0``. A space with a single cell is k-neighborly for every k; a space with
+        several cells is never 0-neighborly (distinct cells are at distance >= 1).
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    InvalidInputError
+        If ``hs`` is not a HypothesisSpace or ``k`` is not an integer ``>= 0``.
+    """
+    hs, k = _check_inputs(hs, k, "is_k_neighborly")
+    return _is_connected(hs.n_cells, *_neighbor_edges(hs, k)[:2])
+
+
+def neighborliness(hs):
+    """The smallest k for which ``(X, H)`` is k-neighborly (Definition 2).
+
+    Parameters
+    ----------
+    hs : HypothesisSpace
+
+    Returns
+    -------
+    int
+        The bottleneck distance of the cells: the largest edge of a minimum spanning tree
+        of the complete graph on the cells weighted by the distance. With a single cell
+        (N = 1) the graph is connected for every k, so the answer is 0; with N >= 2 it is
+        between 1 and K.
+
+    Raises
+    ------
+    InvalidInputError
+        If ``hs`` is not a HypothesisSpace.
+
+    Notes
+    -----
+    First tries k = 1 (the case Theorem 2 needs) by hashing; otherwise runs Prim's
+    algorithm on the complete graph in compiled code, ``O(N^2 K A / 64)`` time and
+    ``O(N)`` extra memory.
+    """
+    hs, _ = _check_inputs(hs, 0, "neighborliness")
+    if hs.n_cells == 1:
+        return 0
+    if _is_connected(hs.n_cells, *_neighbor_edges(hs, 1)[:2]):
+        return 1
+    return int(_prim_bottleneck(_packed_rows(hs)))
+
+
+def cell_distances(hs, pairs):
+    """The distance ``d(i, j) = |{h : A_h([x]_i) != A_h([x]_j)}|`` of given pairs of cells.
+
+    Parameters
+    ----------
+    hs : HypothesisSpace
+    pairs : array_like of int, shape (P, 2)
+        Cell indices in ``0 .. N-1``.
+
+    Returns
+    -------
+    ndarray of int64, shape (P,)
+    """
+    hs, _ = _check_inputs(hs, 0, "cell_distances")
+    p = np.asarray(pairs)
+    if p.ndim != 2 or p.shape[1] != 2 or not np.issubdtype(p.dtype, np.integer):
+        fail("pairs", "cell_distances", "be an integer array of shape (P, 2)",
+             f"an array of shape {p.shape} and dtype {p.dtype}")
+    if p.size and (p.min() < 0 or p.max() >= hs.n_cells):
+        fail("pairs", "cell_distances", f"hold cell indices in 0 .. {hs.n_cells - 1}",
+             f"indices from {p.min()} to {p.max()}")
+    return _pair_distances(_packed_rows(hs), p[:, 0].astype(np.int64), p[:, 1].astype(np.int64))
+
+
+# ---------------------------------------------------------------------------------------
+# Validation and shared helpers
+
+
+def _check_inputs(hs, k, owner):
+    if not isinstance(hs, HypothesisSpace):
+        fail("hs", owner, "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
+    k = check_scalar(k, "k", owner, kind=numbers.Integral, low=0)
+    return hs, k
+
+
+def _is_connected(n, i, j):
+    if n == 1:
+        return True
+    adjacency = sp.coo_matrix((np.ones(i.size, dtype=np.int8), (i, j)), shape=(n, n))
+    return connected_components(adjacency, directed=False, return_labels=False) == 1
+
+
+def _packed_rows(hs):
+    """The optimal sets bit-packed per cell and action: ``(N, A, W)`` uint64, W = ceil(K / 64).
+
+    Bit ``k`` of ``rows[i, a]`` is ``1[a in A_k([x]_i)]``; two cells differ on hypothesis
+    ``k`` iff bit ``k`` of ``OR_a (rows[i, a] ^ rows[j, a])`` is set.
+    """
+    sets = np.ascontiguousarray(hs.optimal_sets().transpose(1, 2, 0))  # (N, A, K)
+    N, A, K = sets.shape
+    W = -(-K // 64)
+    packed = np.packbits(sets, axis=2, bitorder="little")
+    padded = np.zeros((N, A, 8 * W), dtype=np.uint8)
+    padded[:, :, :packed.shape[2]] = packed
+    return padded.view("<u8").astype(np.uint64).reshape(N, A, W)
+
+
+def _splitmix64(index):
+    """A fixed, well-mixed 64-bit hash of non-negative integers (deterministic weights)."""
+    z = (np.asarray(index, dtype=np.uint64) + np.uint64(1)) * np.uint64(0x9E3779B97F4A7C15)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
+def _coordinate_hashes(hs):
+    """``(N, K)`` uint64: a hash of each cell's optimal set under each hypothesis.
+
+    ``sum_a 1[a in A_k([x]_i)] w[k, a]`` modulo 2^64 with fixed pseudo-random weights, so
+    that the hash of a block of coordinates is the (wrapping) sum of its columns.
+    """
+    sets = hs.optimal_sets()  # (K, N, A)
+    K, N, A = sets.shape
+    weights = _splitmix64(np.arange(K * A)).reshape(K, A)
+    out = np.zeros((N, K), dtype=np.uint64)
+    for a in range(A):
+        out += sets[:, :, a].T * weights[:, a]
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+# The candidate search
+
+
+def _neighbor_edges(hs, k, method="auto"):
+    """All pairs ``i < j`` of cells with ``d(i, j) <= k``: arrays ``(i, j, d)`` sorted by (i, j)."""
+    N = hs.n_cells
+    rows = _packed_rows(hs)
+    if N == 1:
+        empty = np.zeros(0, dtype=np.int64)
+        return empty, empty, empty
+    plan = None if method == "all_pairs" else _plan(hs, k, force=method == "hashing")
+    if plan is None:
+        i, j, d = _all_pairs(rows, k)
+    else:
+        block_hash, groupings = plan
+        total = np.zeros(N, dtype=np.uint64)
+        for col in block_hash.T:
+            total += col
+        found = []
+        for masked in groupings:
+            key = total.copy()
+            for b in masked:
+                key -= block_hash[:, b]
+            order = np.argsort(key)
+            found.append(_verify_groups(rows, order.astype(np.int64), key[order], k))
+        i, j, d = (np.concatenate(parts) for parts in zip(*found))
+    pair = i * N + j
+    pair, first = np.unique(pair, return_index=True)
+    return pair // N, pair % N, d[first]
+
+
+def _plan(hs, k, force=False):
+    """Choose the blocks and the groupings, or ``None`` for the all-pairs scan.
+
+    Returns ``(block_hash, groupings)``: ``block_hash`` of shape (N, b) holds the hash of
+    each block of coordinates, and ``groupings`` lists the sets of ``k`` masked blocks.
+    With ``force`` the cheapest hashing plan is returned whatever the all-pairs cost,
+    unless ``k >= K`` (every pair is then a neighbour, and no ``k + 1`` blocks exist).
+    """
+    N, K = hs.n_cells, hs.n_hypotheses
+    best_cost, best = (math.inf if force else N * (N - 1) / 2), None
+    if k >= K:
+        return None
+    coord_hash = _coordinate_hashes(hs)
+    options = sorted({min(K, (k + 1) * 2 ** e) for e in range(int(math.log2(K)) + 2)})
+    for b in options:
+        n_groupings = math.comb(b, k)
+        if n_groupings > _MAX_GROUPINGS:
+            continue
+        sort_cost = n_groupings * N * _SORT_COST_PER_CELL
+        if sort_cost >= best_cost:
+            continue
+        starts = np.linspace(0, K, b + 1).astype(np.int64)[:-1]
+        block_hash = coord_hash if b == K else np.add.reduceat(coord_hash, starts, axis=1)
+        groupings = list(itertools.combinations(range(b), k))
+        total = block_hash.sum(axis=1, dtype=np.uint64)
+        sample = np.unique(np.linspace(0, n_groupings - 1, min(_SAMPLE_GROUPINGS, n_groupings)).astype(int))
+        pairs = 0.0
+        for g in sample:
+            key = total - block_hash[:, list(groupings[g])].sum(axis=1, dtype=np.uint64)
+            counts = np.unique(key, return_counts=True)[1].astype(np.float64)
+            pairs += (counts * (counts - 1) / 2).sum()
+        cost = sort_cost + pairs / sample.size * n_groupings
+        if cost < best_cost:
+            best_cost, best = cost, (block_hash, groupings)
+    return best
+
+
+# ---------------------------------------------------------------------------------------
+# Compiled kernels
+
+
+@nb.njit(cache=True, inline="always")
+def _popcount(x):
+    x = x - ((x >> np.uint64(1)) & np.uint64(0x5555555555555555))
+    x = (x & np.uint64(0x3333333333333333)) + ((x >> np.uint64(2)) & np.uint64(0x3333333333333333))
+    x = (x + (x >> np.uint64(4))) & np.uint64(0x0F0F0F0F0F0F0F0F)
+    return (x * np.uint64(0x0101010101010101)) >> np.uint64(56)
+
+
+@nb.njit(cache=True)
+def _distance(rows, i, j, limit):
+    """``d(i, j)`` if it is at most ``limit``, else some value above ``limit``."""
+    A, W = rows.shape[1], rows.shape[2]
+    d = 0
+    for w in range(W):
+        acc = np.uint64(0)
+        for a in range(A):
+            acc |= rows[i, a, w] ^ rows[j, a, w]
+        d += np.int64(_popcount(acc))
+        if d > limit:
+            return d
+    return d
+
+
+@nb.njit(cache=True)
+def _grow(buf, n):
+    if n < buf.shape[0]:
+        return buf
+    out = np.empty(2 * buf.shape[0], dtype=buf.dtype)
+    out[:n] = buf[:n]
+    return out
+
+
+@nb.njit(cache=True)
+def _verify_groups(rows, order, key_sorted, k):
+    """Verify every pair inside each run of equal keys; return the pairs within distance k."""
+    out_i = np.empty(1024, dtype=np.int64)
+    out_j = np.empty(1024, dtype=np.int64)
+    out_d = np.empty(1024, dtype=np.int64)
+    n = 0
+    N = order.shape[0]
+    start = 0
+    while start < N:
+        stop = start + 1
+        while stop < N and key_sorted[stop] == key_sorted[start]:
+            stop += 1
+        for p in range(start, stop):
+            for q in range(p + 1, stop):
+                d = _distance(rows, order[p], order[q], k)
+                if d <= k:
+                    out_i = _grow(out_i, n)
+                    out_j = _grow(out_j, n)
+                    out_d = _grow(out_d, n)
+                    out_i[n] = min(order[p], order[q])
+                    out_j[n] = max(order[p], order[q])
+                    out_d[n] = d
+                    n += 1
+        start = stop
+    return out_i[:n], out_j[:n], out_d[:n]
+
+
+@nb.njit(cache=True)
+def _all_pairs(rows, k):
+    """The all-pairs scan: every pair ``i < j`` within distance k."""
+    N = rows.shape[0]
+    out_i = np.empty(1024, dtype=np.int64)
+    out_j = np.empty(1024, dtype=np.int64)
+    out_d = np.empty(1024, dtype=np.int64)
+    n = 0
+    for i in range(N):
+        for j in range(i + 1, N):
+            d = _distance(rows, i, j, k)
+            if d <= k:
+                out_i = _grow(out_i, n)
+                out_j = _grow(out_j, n)
+                out_d = _grow(out_d, n)
+                out_i[n] = i
+                out_j[n] = j
+                out_d[n] = d
+                n += 1
+    return out_i[:n], out_j[:n], out_d[:n]
+
+
+@nb.njit(cache=True)
+def _pair_distances(rows, i, j):
+    limit = rows.shape[1] * rows.shape[2] * 64
+    out = np.empty(i.shape[0], dtype=np.int64)
+    for p in range(i.shape[0]):
+        out[p] = _distance(rows, i[p], j[p], limit)
+    return out
+
+
+@nb.njit(cache=True)
+def _prim_bottleneck(rows):
+    """The largest edge of a minimum spanning tree of the complete distance graph (Prim)."""
+    N = rows.shape[0]
+    limit = rows.shape[1] * rows.shape[2] * 64
+    best = np.full(N, limit + 1, dtype=np.int64)
+    done = np.zeros(N, dtype=np.bool_)
+    current = 0
+    done[0] = True
+    bottleneck = 0
+    for _ in range(N - 1):
+        nxt = -1
+        for v in range(N):
+            if not done[v]:
+                d = _distance(rows, current, v, best[v] - 1)
+                if d < best[v]:
+                    best[v] = d
+                if nxt < 0 or best[v] < best[nxt]:
+                    nxt = v
+        bottleneck = max(bottleneck, best[nxt])
+        done[nxt] = True
+        current = nxt
+    return bottleneck

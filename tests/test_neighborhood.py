@@ -1,0 +1,149 @@
+"""Tests of the k-neighbour graph, the k-neighborly check and the neighborliness (Definitions 1-2)."""
+
+import networkx as nx
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from gbs_theory.domains.chain import chain_world
+from gbs_theory.errors import InvalidInputError
+from gbs_theory.hypotheses import HypothesisSpace
+from gbs_theory.neighborhood import cell_distances, is_k_neighborly, neighbor_graph, neighborliness
+
+from .strategies import hypothesis_spaces
+
+
+def naive_distances(hs):
+    """All-pairs distances from the definition: the number of hypotheses whose sets differ."""
+    sets = hs.optimal_sets()  # (K, N, A)
+    differ = (sets[:, :, None, :] != sets[:, None, :, :]).any(axis=3)  # (K, N, N)
+    return differ.sum(axis=0)
+
+
+def naive_graph(hs, k):
+    d = naive_distances(hs)
+    g = nx.Graph()
+    g.add_nodes_from(range(hs.n_cells))
+    for i, j in zip(*np.nonzero(np.triu(d <= k, 1))):
+        g.add_edge(int(i), int(j), distance=int(d[i, j]))
+    return g
+
+
+def edge_set(g):
+    return sorted((min(i, j), max(i, j), d) for i, j, d in g.edges(data="distance"))
+
+
+small_spaces = hypothesis_spaces(max_hypotheses=8, max_states=12, max_actions=3)
+
+
+@given(small_spaces, st.integers(0, 6), st.sampled_from(["auto", "hashing", "all_pairs"]))
+def test_graph_equals_naive_all_pairs(hs, k, method):
+    g = neighbor_graph(hs, k, method=method)
+    assert list(g.nodes) == list(range(hs.n_cells))
+    assert edge_set(g) == edge_set(naive_graph(hs, k))
+
+
+@given(small_spaces)
+def test_k_neighborly_monotone_in_k_and_matches_neighborliness(hs):
+    k_min = neighborliness(hs)
+    flags = [is_k_neighborly(hs, k) for k in range(hs.n_hypotheses + 2)]
+    assert flags == [k >= k_min for k in range(hs.n_hypotheses + 2)]
+    assert flags == [nx.is_connected(naive_graph(hs, k)) for k in range(hs.n_hypotheses + 2)]
+
+
+@given(small_spaces)
+def test_distinct_cells_are_at_distance_at_least_one(hs):
+    d = naive_distances(hs)
+    off = d[~np.eye(hs.n_cells, dtype=bool)]
+    assert (off >= 1).all()
+    i, j = np.triu_indices(hs.n_cells, 1)
+    np.testing.assert_array_equal(cell_distances(hs, np.stack([i, j], 1)), d[i, j])
+
+
+def lookalike_space(seed, n_cells=300, n_hypotheses=120):
+    """Threshold hypotheses on a line of cells: neighbours differ in few hypotheses, far cells agree on many."""
+    rng = np.random.default_rng(seed)
+    theta = rng.integers(1, n_cells, size=n_hypotheses)
+    x = np.arange(n_cells)
+    best = (x[None, :] >= theta[:, None]).astype(int)
+    sets = np.zeros((n_hypotheses, n_cells, 2), dtype=bool)
+    np.put_along_axis(sets, best[:, :, None], True, axis=2)
+    return HypothesisSpace.from_optimal_sets(sets)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_hashing_on_lookalike_cells_equals_all_pairs(seed, k):
+    hs = lookalike_space(seed)
+    assert edge_set(neighbor_graph(hs, k, method="hashing")) == edge_set(neighbor_graph(hs, k, method="all_pairs"))
+    assert edge_set(neighbor_graph(hs, k)) == edge_set(naive_graph(hs, k))
+
+
+def test_chain_world_is_a_path():
+    n = 9
+    hs = chain_world(n, true_boundary=4).hypotheses
+    g = neighbor_graph(hs, 1)
+    assert edge_set(g) == [(i, i + 1, 1) for i in range(n - 1)]
+    assert neighborliness(hs) == 1
+    assert is_k_neighborly(hs, 1) and not is_k_neighborly(hs, 0)
+    # Cells i < j differ exactly on the thresholds b with i < b <= j.
+    assert edge_set(neighbor_graph(hs, 2)) == sorted(
+        [(i, i + 1, 1) for i in range(n - 1)] + [(i, i + 2, 2) for i in range(n - 2)])
+
+
+def test_hand_checked_space():
+    # Three cells, three hypotheses, two actions; sets per hypothesis and cell:
+    # h0: {0} {0} {1};  h1: {0} {1} {0,1};  h2: {0} {0,1} {0}
+    sets = np.array([
+        [[1, 0], [1, 0], [0, 1]],
+        [[1, 0], [0, 1], [1, 1]],
+        [[1, 0], [1, 1], [1, 0]],
+    ], dtype=bool)
+    hs = HypothesisSpace.from_optimal_sets(sets)
+    # d(0,1) = 2 (h1, h2), d(0,2) = 2 (h0, h1), d(1,2) = 3 (h0, h1, h2)
+    assert edge_set(neighbor_graph(hs, 2)) == [(0, 1, 2), (0, 2, 2)]
+    assert edge_set(neighbor_graph(hs, 1)) == []
+    assert neighborliness(hs) == 2
+    assert edge_set(neighbor_graph(hs, 3)) == [(0, 1, 2), (0, 2, 2), (1, 2, 3)]
+
+
+def test_single_cell():
+    hs = HypothesisSpace.from_optimal_sets(np.array([[[True, False]], [[False, True]]]))
+    assert hs.n_cells == 1
+    assert neighborliness(hs) == 0
+    assert is_k_neighborly(hs, 0)
+    g = neighbor_graph(hs, 1)
+    assert list(g.nodes) == [0] and g.number_of_edges() == 0
+
+
+CHAIN = chain_world(5, true_boundary=2).hypotheses
+
+BAD_CALLS = [
+    pytest.param(lambda: neighbor_graph("not a space"), "The 'hs' parameter of neighbor_graph must be a "
+                 "HypothesisSpace; got an object of type str instead.", id="graph-hs-type"),
+    pytest.param(lambda: neighbor_graph(CHAIN, -1), "The 'k' parameter of neighbor_graph must satisfy 0 <= k; "
+                 "got -1 instead.", id="graph-negative-k"),
+    pytest.param(lambda: neighbor_graph(CHAIN, 1.5), "The 'k' parameter of neighbor_graph must be a integer; "
+                 "got 1.5 instead.", id="graph-float-k"),
+    pytest.param(lambda: neighbor_graph(CHAIN, True), "The 'k' parameter of neighbor_graph must be a integer; "
+                 "got True instead.", id="graph-bool-k"),
+    pytest.param(lambda: neighbor_graph(CHAIN, 1, method="fast"), "The 'method' parameter of neighbor_graph must "
+                 "be one of 'auto', 'hashing', 'all_pairs'; got 'fast' instead.", id="graph-method"),
+    pytest.param(lambda: is_k_neighborly(CHAIN, -2), "The 'k' parameter of is_k_neighborly must satisfy 0 <= k; "
+                 "got -2 instead.", id="neighborly-negative-k"),
+    pytest.param(lambda: neighborliness(np.zeros((2, 2, 2))), "The 'hs' parameter of neighborliness must be a "
+                 "HypothesisSpace; got an object of type ndarray instead.", id="neighborliness-hs-type"),
+    pytest.param(lambda: cell_distances(CHAIN, [[0, 5]]), "The 'pairs' parameter of cell_distances must hold cell "
+                 "indices in 0 .. 4; got indices from 0 to 5 instead.", id="distances-range"),
+    pytest.param(lambda: cell_distances(CHAIN, [0, 1]), "The 'pairs' parameter of cell_distances must be an "
+                 "integer array of shape (P, 2); got an array of shape (2,) and dtype int64 instead.",
+                 id="distances-shape"),
+]
+
+
+@pytest.mark.parametrize("call, message", BAD_CALLS)
+def test_bad_inputs(call, message):
+    with pytest.raises(InvalidInputError) as info:
+        call()
+    assert str(info.value) == message
