@@ -9,10 +9,12 @@ Noise regions (``m = |A|``, per-action model, ``gammahat = 1 - (m - 1) betahat``
 
 * ``"printed"``: condition (7) as printed, ``beta* <= betahat``, up to ``1/(m - 1)``;
 * ``"repaired"``: ``beta* <= betahat <= 1/m`` (claim 3);
+* ``"informative"``: ``beta* <= betahat < 1/m`` (the update moves the posterior);
 * ``"strict"``: ``beta* < betahat < 1/m`` (Theorem 2 with a positive epsilon);
 * ``"exact"``: ``betahat = beta*`` (claim 4);
 * ``"below"``: ``betahat < beta*``;
-* ``"above"``: ``1/m < betahat <= 1/(m - 1)``.
+* ``"above"``: ``1/m < betahat < 1/(m - 1)``;
+* ``"flat"``: ``betahat = 1/m`` (``gammahat = betahat``: the update does nothing).
 
 For the aggregated model (eq. 10) the same regions apply with ``m = 2`` (answers are
 only "in A*" or not).
@@ -28,10 +30,10 @@ from gbs_theory.noise import NoiseModel
 
 from .exact import Instance
 
-__all__ = ["REGIONS", "DENOMINATOR", "canonical_signs", "random_signs", "random_prior", "noise_values",
+__all__ = ["REGIONS", "DENOMINATOR", "canonical_signs", "random_signs", "random_prior", "random_betas", "noise_values",
            "random_instance", "instances", "to_space", "to_noise"]
 
-REGIONS = ("printed", "repaired", "strict", "exact", "below", "above")
+REGIONS = ("printed", "repaired", "informative", "strict", "exact", "below", "above", "flat")
 DENOMINATOR = 60
 
 
@@ -76,7 +78,7 @@ def noise_values(bs, bh, m, model="per_action"):
     return (1 - (mm - 1) * bs, bs, 1 - (mm - 1) * bh, bh)
 
 
-def _region_betas(rng, region, m):
+def random_betas(rng, region, m):
     """Draw ``(beta*, betahat)`` as multiples of 1/DENOMINATOR in ``region``."""
     D = DENOMINATOR
     top = D // m                       # betahat = 1/m
@@ -89,8 +91,8 @@ def _region_betas(rng, region, m):
     if region == "exact":
         bh = max(bs, 1)
         return Fraction(bh, D), Fraction(bh, D)
-    lo, hi = {"printed": (bs, cap - 1), "repaired": (bs, top), "strict": (bs + 1, top - 1),
-              "above": (top + 1, cap - 1)}[region]
+    lo, hi = {"printed": (bs, cap - 1), "repaired": (bs, top), "informative": (bs, top - 1),
+              "strict": (bs + 1, top - 1), "above": (top + 1, cap - 1), "flat": (top, top)}[region]
     return Fraction(bs, D), Fraction(draw(max(lo, 1), hi), D)
 
 
@@ -98,7 +100,7 @@ def random_instance(rng, *, region="repaired", prior="random", model="per_action
     """A random :class:`Instance` with rational prior and noise in ``region``."""
     signs = random_signs(rng, **sign_kwargs)
     K, m = len(signs), len(signs[0][0])
-    bs, bh = _region_betas(rng, region, m if model == "per_action" else 2)
+    bs, bh = random_betas(rng, region, m if model == "per_action" else 2)
     return Instance(signs=signs, prior=random_prior(rng, K, prior), true=int(rng.integers(K)),
                     **dict(zip(("gamma_star", "beta_star", "gamma_hat", "beta_hat"),
                                noise_values(bs, bh, m, model))), model=model)
@@ -126,7 +128,7 @@ def instances(draw, *, region="repaired", model="per_action", assumption1=True, 
     else:
         w = draw(st.lists(st.integers(1, 9), min_size=k, max_size=k))
         p = tuple(Fraction(v, sum(w)) for v in w)
-    bs, bh = _region_betas(np.random.default_rng(seed), region, A if model == "per_action" else 2)
+    bs, bh = random_betas(np.random.default_rng(seed), region, A if model == "per_action" else 2)
     return Instance(signs=signs, prior=p, true=draw(st.integers(0, k - 1)),
                     **dict(zip(("gamma_star", "beta_star", "gamma_hat", "beta_hat"), noise_values(bs, bh, A, model))),
                     model=model)
