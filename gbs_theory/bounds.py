@@ -679,9 +679,10 @@ class ConditionsReport:
             lines.extend(f"      - {r}" for r in s.reasons)
         lines += ["", "Conditions"]
         for c in self.conditions:
-            lines.append(f"  [{'holds' if c.holds else 'FAILS'}] {c.label}: {c.detail}")
+            lines.append(f"  {_mark(c)} {c.label}: {c.detail}")
             if not c.holds:
-                lines.append(f"      {c.why} Needed by: {', '.join(c.used_by) or 'none'}.")
+                needed = f"Needed by: {', '.join(c.used_by)}." if c.used_by else "Informative only."
+                lines.append(f"      {c.why} {needed}")
         caveats = [f"  {s.title}: {c}" for s in self.statements for c in s.caveats]
         if caveats:
             lines += ["", "Caveats (independent of the input)", *caveats]
@@ -704,6 +705,12 @@ class ConditionsReport:
 
     def __str__(self):
         return self.to_text()
+
+
+def _mark(condition):
+    if condition.used_by:
+        return "[holds]" if condition.holds else "[FAILS]"
+    return "[yes]  " if condition.holds else "[no]   "
 
 
 def _markdown_cell(text):
@@ -842,10 +849,10 @@ def _evaluate(hs, noise, arrays, eps_cells, c, full, k_nb, c0, h_true, atol):
              f"{n_multi} (hypothesis, cell) pairs have several optimal actions (up to {int(sizes.max())})",
              "Update (6) and the proofs of Lemma 2 and Theorem 2 assume it; Lemma 2 fails for update (10) with "
              "several optimal actions (claim 8)."),
-        cond("update6", "noise normalised as update (6) needs: gammahat + (m - 1) betahat = 1", noise.model,
+        cond("update6", "noise normalised for update (6): gammahat + (m - 1) betahat = 1", noise.model,
              noise.model == "per_action" or m == 2, f"{noise.model} noise model with m = {m}",
              "Theorems 1-2 and Corollaries 1-2 are stated for update (6)."),
-        cond("update10", "noise normalised as update (10) needs: gammahat + betahat = 1", noise.model,
+        cond("update10", "noise normalised for update (10): gammahat + betahat = 1", noise.model,
              noise.model == "aggregated" or m == 2, f"{noise.model} noise model with m = {m}",
              "Theorem 3 and Corollary 3 are about Algorithm 3, which uses update (10)."),
         cond("one_neighborly", "(X, H) is 1-neighborly (Definition 2)", k_nb, k_nb <= 1,

@@ -342,7 +342,9 @@ def test_rendering_lists_every_statement_and_condition():
     for s in r.statements:
         assert f"{s.title}: {s.verdict}" in text and s.title in md
     for c in r.conditions:
-        assert f"[{'holds' if c.holds else 'FAILS'}] {c.label}" in text
+        mark = ("[holds]" if c.holds else "[FAILS]") if c.used_by else ("[yes]" if c.holds else "[no]")
+        line = next(x for x in text.splitlines() if x.endswith(f"{c.label}: {c.detail}"))
+        assert line.split()[0] == mark
         assert f"| {c.label.replace('|', chr(92) + '|')} | {'yes' if c.holds else '**no**'} |" in md
     assert text.index("Statements") < text.index("Conditions")
 
