@@ -55,8 +55,11 @@ def evaluate_functional_graph(succ, r, gamma, V, state, stack):
 
 
 @nb.njit(cache=True, nogil=True)
-def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, V, Qk, policy, succ, r, state, stack):
+def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, warm_sweeps, V, Qk, policy, succ, r, state,
+                          stack):
     """Policy iteration for one reward ``Rk`` (X, A) of a deterministic MDP.
+
+    It starts from the greedy policy of ``warm_sweeps`` value-iteration sweeps.
 
     Writes the values of the last policy evaluated in ``V`` (X,) and its Q-values
     ``Qk = Rk + gamma * V[next_state]`` in ``Qk`` (X, A), computed by the last improvement
@@ -78,6 +81,22 @@ def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, V, Qk, policy, 
             if Rk[x, a] > Rk[x, best]:
                 best = a
         policy[x] = best
+        V[x] = Rk[x, best]
+    # Warm start: Jacobi value-iteration sweeps from the one-step values; the greedy
+    # policy of the last sweep starts policy iteration.
+    for _ in range(warm_sweeps):
+        for x in range(X):
+            best = 0
+            q_best = Rk[x, 0] + gamma * V[next_state[x, 0]]
+            for a in range(1, A):
+                q = Rk[x, a] + gamma * V[next_state[x, a]]
+                if q > q_best:
+                    best = a
+                    q_best = q
+            policy[x] = best
+            r[x] = q_best
+        for x in range(X):
+            V[x] = r[x]
     n = 0
     changed = True
     while n < max_iter:
@@ -106,7 +125,7 @@ def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, V, Qk, policy, 
 
 
 @nb.njit(cache=True, parallel=True)
-def policy_iteration_deterministic(next_state, R, gamma, rtol, max_iter, n_chunks, Q, iters):
+def policy_iteration_deterministic(next_state, R, gamma, rtol, max_iter, warm_sweeps, n_chunks, Q, iters):
     """Exact ``Q`` (K, X, A) of every reward of ``R`` (K, X, A) on a deterministic MDP.
 
     ``Q[k, x, a] = R[k, x, a] + gamma * V_k[next_state[x, a]]``, ``V_k`` the values of the
@@ -119,12 +138,13 @@ def policy_iteration_deterministic(next_state, R, gamma, rtol, max_iter, n_chunk
     for c in nb.prange(n_chunks):
         V, policy, succ, r, state, stack = _scratch(X)
         for k in range(c, K, n_chunks):
-            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, V, Q[k],
+            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, warm_sweeps, V, Q[k],
                                              policy, succ, r, state, stack)
 
 
 @nb.njit(cache=True, parallel=True)
-def optimal_sets_deterministic(next_state, R, gamma, rtol, max_iter, atol, set_rtol, n_chunks, sets, iters):
+def optimal_sets_deterministic(next_state, R, gamma, rtol, max_iter, warm_sweeps, atol, set_rtol, n_chunks, sets,
+                               iters):
     """Optimal action sets (K, X, A) of every reward of ``R`` without storing all of ``Q``.
 
     Bit for bit the sets that ``optimal_action_sets`` computes from the ``Q`` of
@@ -137,7 +157,7 @@ def optimal_sets_deterministic(next_state, R, gamma, rtol, max_iter, atol, set_r
         V, policy, succ, r, state, stack = _scratch(X)
         Qk = np.empty((X, A))
         for k in range(c, K, n_chunks):
-            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, V, Qk,
+            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, warm_sweeps, V, Qk,
                                              policy, succ, r, state, stack)
             scale = 0.0
             for x in range(X):
@@ -159,21 +179,27 @@ def _scratch(X):
             np.empty(X, dtype=np.int8), np.empty(X, dtype=np.int64))
 
 
-@nb.njit(cache=True, nogil=True)
+@nb.njit(cache=True, parallel=True)
 def pack_state_keys(sets):
-    """The optimal sets of each state across all inputs, packed into bytes.
+    """The optimal sets of each state across all inputs, as one byte string per state.
 
-    ``sets`` (K, X, A) bool; returns ``keys`` (X, ceil(K * A / 8)) uint8 whose row ``x``
-    holds the bits ``sets[k, x, a]`` in the order ``k * A + a``, most significant first:
-    two states get equal rows exactly when every input gives them the same optimal set.
-    Reading ``sets`` in storage order avoids the strided transpose ``numpy`` would make.
+    ``sets`` (K, X, A) bool; returns ``keys`` (X, K * ceil(A / 8)) uint8 where bytes
+    ``k * B .. k * B + B - 1`` (``B = ceil(A / 8)``) of row ``x`` hold the bits
+    ``sets[k, x, :]``: two states get equal rows exactly when every input gives them the
+    same optimal set. States are done in blocks (in parallel), each block reading ``sets``
+    in storage order while its rows of ``keys`` stay in cache; ``numpy`` would need a
+    strided transpose.
     """
     K, X, A = sets.shape
-    keys = np.zeros((X, (K * A + 7) // 8), dtype=np.uint8)
-    for k in range(K):
-        for x in range(X):
-            for a in range(A):
-                if sets[k, x, a]:
-                    bit = k * A + a
-                    keys[x, bit >> 3] |= np.uint8(128 >> (bit & 7))
+    B = (A + 7) // 8
+    keys = np.empty((X, K * B), dtype=np.uint8)
+    block = 256
+    for b in nb.prange((X + block - 1) // block):
+        for k in range(K):
+            for x in range(b * block, min(X, (b + 1) * block)):
+                for j in range(B):
+                    byte = 0
+                    for a in range(8 * j, min(A, 8 * j + 8)):
+                        byte |= np.int64(sets[k, x, a]) << (a - 8 * j)
+                    keys[x, k * B + j] = byte
     return keys

@@ -139,10 +139,13 @@ class HypothesisSpace:
         from ._kernels import pack_state_keys
 
         first_h, hyp_of_input = _rows_first_appearance(np.packbits(sets.reshape(K_in, X * A), axis=1))
-        merged = np.ascontiguousarray(sets[first_h])
-        K = merged.shape[0]
+        K = first_h.size
+        # Groups are numbered by first appearance, so without duplicates first_h (first_x)
+        # is the identity and the copies below are skipped.
+        merged = sets if K == K_in else sets[first_h]
         first_x, cell_of_state = _rows_first_appearance(pack_state_keys(merged))
-        signs = merged[:, first_x, :].view(np.int8) * np.int8(2) - np.int8(1)
+        on_cells = merged if first_x.size == X else merged[:, first_x, :]
+        signs = on_cells.view(np.int8) * np.int8(2) - np.int8(1)
         if prior is None:
             p = np.full(K, 1.0 / K)
         else:

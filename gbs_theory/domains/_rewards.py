@@ -128,12 +128,14 @@ def sample_rewards(true_reward, n_rewards=500, *, rng=None, sparsity_factor=2.0)
     low, high = math.ceil(n_star / f), min(n, math.floor(f * n_star))
     true_index = int(gen.integers(K))
     rewards = np.zeros((K, n))
-    for k in range(K):
+    nnz = np.empty(K)
+    for k, row in enumerate(rewards):
         if k == true_index:
-            rewards[k] = r_star.ravel()
+            row[:] = r_star.ravel()
+            nnz[k] = n_star
             continue
         support = gen.choice(n, size=int(gen.integers(low, high + 1)), replace=False)
-        rewards[k, support] = gen.choice(values, size=support.size, replace=True)
-    rewards = rewards.reshape((K,) + r_star.shape)
-    rho = sparsity_level(rewards)
-    return RewardSample(rewards=rewards, prior=rho / rho.sum(), true_index=true_index)
+        row[support] = values[gen.integers(n_star, size=support.size)]
+        nnz[k] = support.size
+    rho = (n - nnz + 1.0) / (n + 1.0)  # sparsity_level(rewards), from the counts drawn
+    return RewardSample(rewards=rewards.reshape((K,) + r_star.shape), prior=rho / rho.sum(), true_index=true_index)
