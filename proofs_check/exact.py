@@ -27,7 +27,7 @@ from gbs_theory.errors import SolverError
 __all__ = ["Instance", "FLOAT_TOL", "scores", "weighted_prediction", "predicted_sets", "answer_probs",
            "posterior", "odds", "expected_next", "one_step_ratio", "epsilon_closed_form", "epsilon_eq9",
            "neighbour_counts", "neighborliness", "query_options", "run_distribution", "error_probability",
-           "map_is_wrong", "GameValue",
+           "map_is_wrong", "belief_of", "GameValue",
            "game_value", "coherence_exact", "nowak_exact", "rational"]
 
 FLOAT_TOL = 1e-12
@@ -243,7 +243,7 @@ def _agree(inst, i, a):
     return tuple(int(inst.signs[k][i][a] > 0) for k in range(inst.K))
 
 
-def _belief_of(inst, key):
+def belief_of(inst, key):
     """Posterior with agreement counts ``key`` (update (6)/(10) with constant noise)."""
     r = inst.gamma_hat / inst.beta_hat
     w = [inst.prior[k] * r ** n for k, n in enumerate(key)]
@@ -287,7 +287,7 @@ def run_distribution(inst, rule, horizon, *, c_star=None, c_hat=None, tie="unifo
 
     def at(key):
         if key not in memo:
-            p = _belief_of(inst, key)
+            p = belief_of(inst, key)
             memo[key] = (track is None or bool(track(p)),
                          query_options(inst, p, rule, c_star=c_star, c_hat=c_hat, counts=counts))
         return memo[key]
@@ -324,7 +324,7 @@ def error_probability(inst, dist, event=None):
     event = event or (lambda p, stopped, ok: map_is_wrong(p, inst.true, inst.tol))
     total = 0
     for (key, stopped, ok), mass in dist.items():
-        if event(_belief_of(inst, key), stopped, ok):
+        if event(belief_of(inst, key), stopped, ok):
             total += mass
     return total
 

@@ -1,0 +1,114 @@
+"""Corollary 3: the rate of Algorithm 3 (update (10)) while ``min_i W(p_t, [x]_i) <= c*``.
+
+Event at t: some cell i has an action in ``A_chat(p_t, [x]_i)`` that is not optimal for
+h* (:func:`proofs_check.theorem3.wrong_in_predicted`). As for Corollary 2 the condition
+is read at t only (as printed, constant ``|H|``) and at every step before t (constant
+``C_0``), and both are computed by exact DP. Instances: update (10) with an aggregated
+expert, ``beta* < betahat < 1/2``, c* < 1 certified, ``chat`` in
+:data:`~proofs_check.theorem3.C_HATS`. The repaired form is tested where the proof's
+ingredients hold: Assumption 1 with two actions (so that (10) is (6) and Lemma 2 holds)
+and ``chat > c*`` (so that a stopped run no longer meets the condition).
+"""
+
+import math
+from fractions import Fraction
+
+from gbs_theory._rng import as_generator
+
+from .exact import Instance, coherence_exact, scores, weighted_prediction
+from .instances import noise_values, random_betas, random_prior, random_signs
+from .result import CheckResult, verdict_of
+from .search import Clock
+from .theorem2 import bounds_at, error_curve, horizon, rate
+from .theorem3 import C_HATS, wrong_in_predicted
+from .witness import evaluator, make_witness
+
+__all__ = ["check", "STATEMENT", "REPAIRED"]
+
+STATEMENT = ("Corollary 3: if betahat > alpha in update (10), then for all t such that W(p_t, [x]_i) <= c* for some X_i, "
+             "and all a in A_chat(p_t, [x]_i), P[h*([x]_i, a) != 1] <= |H| (1 - lambda)^t, lambda = eps (1 - c*)/2.")
+REPAIRED = ("With Assumption 1 and |A| = 2 (update (10) is then (6)), chat > c*, the condition at every step before t and "
+            "C_0 for |H|: P[some a in A_chat(p_t, .) is not optimal, and min W(p_tau) <= c* for all tau < t] <= "
+            "C_0 (1 - lambda)^t.")
+
+def _events(inst, c_star, c_hat, T, clock=None):
+    low = lambda p: min(weighted_prediction(scores(inst, p))) <= c_star + inst.tol  # noqa: E731
+    wrong = lambda p: any(wrong_in_predicted(inst, p, i, c_hat) for i in range(inst.N))  # noqa: E731
+    at_t = error_curve(inst, "alg3", c_star, T, c_hat=c_hat, event=lambda p, s, ok: wrong(p) and low(p), clock=clock)
+    every = error_curve(inst, "alg3", c_star, T, c_hat=c_hat, event=lambda p, s, ok: wrong(p) and ok, track=low,
+                        clock=clock)
+    return {"at t": at_t, "every step": every}
+
+
+@evaluator("corollary3")
+def _evaluate(data):
+    inst = Instance.from_json(data)
+    c_star, c_hat = Fraction(data["c_star"]), Fraction(data["c_hat"])
+    _, lam = rate(inst, c_star, "corollary3")
+    event, const = data["reading"].split(", ")
+    P = _events(inst, c_star, c_hat, data["t"])[event][data["t"]]
+    printed, proved = bounds_at(inst, lam, data["t"])
+    return P, printed if const == "|H|" else proved, "<="
+
+
+def _sample(rng, repaired, kind):
+    signs = random_signs(rng, K=(2, 3), N=(1, 3), A=(2, 2) if repaired else (2, 3), assumption1=repaired)
+    lo, hi = coherence_exact(signs)[1]
+    if lo != hi or hi >= 1:
+        return None
+    c_hats = [c for c in C_HATS if c > hi] if repaired else list(C_HATS)
+    if not c_hats:
+        return None
+    m, true = len(signs[0][0]), int(rng.integers(len(signs)))
+    inst = Instance(signs, random_prior(rng, len(signs), kind, at=true), true,
+                    *noise_values(*random_betas(rng, "strict", 2), m, "aggregated"), model="aggregated")
+    return inst, lo, c_hats[int(rng.integers(len(c_hats)))]
+
+
+def _run(rng, seconds, repaired, readings):
+    clock = Clock(seconds)
+    worst, found, tried = {r: math.inf for r in readings}, {}, 0
+    while tried < 2 or not clock.expired():
+        sampled = _sample(rng, repaired, ("uniform", "random", "skewed", "tied")[tried % 4])
+        if sampled is None:
+            continue
+        inst, c_star, c_hat = sampled
+        tried += 1
+        _, lam = rate(inst, c_star, "corollary3")
+        f = inst.as_float()
+        curves = _events(f, float(c_star), float(c_hat), horizon(inst, lam), clock=clock)
+        for reading in readings:
+            event, const = reading.split(", ")
+            P = curves[event]
+            gaps = [bounds_at(f, float(lam), t)[const == "C_0"] - P[t] for t in range(len(P))]
+            worst[reading] = min(worst[reading], min(gaps))
+            bad = [t for t, g in enumerate(gaps) if g < -1e-9]
+            if bad and (reading not in found or bad[0] < found[reading][3]):
+                found[reading] = (inst, c_star, c_hat, bad[0])
+    witnesses = {}
+    for reading, (inst, c_star, c_hat, t) in found.items():
+        w = make_witness("corollary3", f"Algorithm 3 (chat = {c_hat}): the event of '{reading}' exceeds the bound at "
+                         f"t = {t}", {**inst.to_json(), "c_star": str(c_star), "c_hat": str(c_hat), "t": t,
+                                      "reading": reading})
+        if not w.holds:
+            witnesses[reading] = w
+    return tried, worst, witnesses
+
+
+def check(rng=None, budget=12.0):
+    """Exact DP of Algorithm 3 in the printed setting and in the repaired one."""
+    rng = as_generator(rng)
+    tried, worst, witnesses = _run(rng, 0.5 * budget, False, ("at t, |H|", "every step, C_0"))
+    r_tried, r_worst, r_witnesses = _run(rng, 0.5 * budget, True, ("every step, C_0",))
+    printed_ok = "at t, |H|" not in witnesses
+    repaired_ok = not r_witnesses
+    evidence = (f"Exact DP of Algorithm 3 until the bounds fall below 1/4 (at most 40 steps). Printed setting ({tried} instances, several optimal "
+                f"actions allowed, m = 2..3): worst margin of the printed reading {worst['at t, |H|']:.3g}, of the "
+                f"every-step C_0 reading {worst['every step, C_0']:.3g}; violated readings: "
+                f"{', '.join(witnesses) or 'none'}. Repaired setting ({r_tried} instances, Assumption 1, |A| = 2, "
+                f"chat > c*): worst margin {r_worst['every step, C_0']:.3g}.")
+    return CheckResult(id="corollary3", title="Corollary 3", statement=STATEMENT, repaired=REPAIRED,
+                       verdict=verdict_of(printed_ok, repaired_ok), instances=tried + r_tried,
+                       worst_margin=worst["at t, |H|"], repaired_margin=r_worst["every step, C_0"], evidence=evidence,
+                       witnesses=tuple(witnesses.values()) + tuple(r_witnesses.values()),
+                       details={"printed": worst, "repaired": r_worst, "violated_readings": sorted(witnesses)})

@@ -1,0 +1,126 @@
+"""Theorem 3 (Algorithm 3 identifies optimal actions), and claim 8 against it.
+
+Algorithm 3 queries ``argmin_i W`` while ``c_t < chat`` and otherwise stops, freezing its
+posterior; it uses update (10) (aggregated noise; several optimal actions allowed). The
+event of the theorem at cell i is ``E_t(i)``: some ``a`` with ``f(p_t, i, a) > chat``
+(so ``a`` is in ``A_chat(p_t, [x]_i)``) has ``h*([x]_i, a) = -1``. The theorem says
+``P[E_t(i)] -> 0``.
+
+Because a stopped run never changes, ``P[E_t(i)] >= P[stopped by tau, E(i) at the stop]``
+for every ``t >= tau``: a positive value computed exactly by DP up to ``tau`` refutes
+the limit. Claim 8's two other points are measured: ``C_t = (eps - p_t(h*))/p_t(h*)`` of
+the proof (``eps = 1 - chat``) is negative as soon as ``p_t(h*) > 1 - chat``, and Lemma
+2's inequality fails for update (10) with several optimal actions (a hypothesis whose
+optimal set contains h*'s gains in expectation).
+"""
+
+from fractions import Fraction
+
+from gbs_theory._rng import as_generator
+
+from .exact import Instance, belief_of, run_distribution, scores, weighted_prediction
+from .instances import instances, noise_values, random_betas, random_prior, random_signs
+from .lemma2 import one_step_margin, witness_of
+from .result import CheckResult, verdict_of
+from .search import Clock, search, shrink
+from .witness import evaluator, make_witness
+
+__all__ = ["check", "wrong_in_predicted", "stopped_wrong", "STATEMENT", "C_HATS"]
+
+STATEMENT = ("Theorem 3: if betahat, gammahat satisfy (7) (in update (10), used by Algorithm 3), then for any a in "
+             "A_chat(p, [x]_i), lim_t P[h*([x]_i, a) != 1] = 0.")
+C_HATS = (Fraction(0), Fraction(1, 5), Fraction(1, 2), Fraction(4, 5))
+TAU = 6
+
+
+def wrong_in_predicted(inst, p, i, c_hat):
+    """``E(i)``: some action with ``f(p, i, a) > chat`` is not optimal for h* at cell i."""
+    f = scores(inst, p)[i]
+    return any(v > c_hat and inst.signs[inst.true][i][a] < 0 for a, v in enumerate(f))
+
+
+def stopped_wrong(inst, c_hat, tau, cell):
+    """``P[Algorithm 3 has stopped by tau with E(cell)]``: a lower bound of ``P[E_t(cell)]`` for all t >= tau."""
+    *_, dist = run_distribution(inst, "alg3", tau, c_hat=c_hat)
+    return sum(mass for (key, stopped, _), mass in dist.items()
+               if stopped and wrong_in_predicted(inst, belief_of(inst, key), cell, c_hat))
+
+
+@evaluator("early_stop")
+def _evaluate_stop(data):
+    """Exact ``P[stopped by tau with a wrong action in A_chat at cell]`` against 0 (the limit the theorem claims)."""
+    inst = Instance.from_json(data)
+    return stopped_wrong(inst, Fraction(data["c_hat"]), data["tau"], data["cell"]), 0, "<="
+
+
+@evaluator("theorem3_odds")
+def _evaluate_odds(data):
+    """The proof's ``C_0 = (1 - chat - p_0(h*))/p_0(h*)`` against 0 (Markov's inequality needs it >= 0)."""
+    inst = Instance.from_json(data)
+    p = inst.prior[inst.true]
+    return (1 - Fraction(data["c_hat"]) - p) / p, 0, ">="
+
+
+def _sample(rng, assumption1):
+    signs = random_signs(rng, K=(2, 3), N=(1, 3), A=(2, 3), assumption1=assumption1)
+    m, true = len(signs[0][0]), int(rng.integers(len(signs)))
+    return Instance(signs, random_prior(rng, len(signs), "random"), true,
+                    *noise_values(*random_betas(rng, "strict", 2), m, "aggregated"), model="aggregated")
+
+
+def _early_stop_search(rng, seconds):
+    """Random instances (with and without Assumption 1) with a positive early-wrong-stop probability."""
+    clock = Clock(seconds)
+    tried, found, best = 0, 0, None
+    while tried < 2 or not clock.expired():
+        inst = _sample(rng, bool(tried % 2))
+        c_hat = C_HATS[int(rng.integers(len(C_HATS)))]
+        if min(weighted_prediction(scores(inst, inst.prior))) >= c_hat:
+            continue  # would stop before its first query
+        f = inst.as_float()
+        tried += 1
+        for cell in range(inst.N):
+            low = stopped_wrong(f, float(c_hat), TAU, cell)
+            if low > 1e-9:
+                found += 1
+                size = (-c_hat, inst.K * inst.N * inst.A, -low)
+                if best is None or size < best[0]:
+                    best = (size, inst, c_hat, cell)
+                break
+    return tried, found, best
+
+
+def check(rng=None, budget=10.0):
+    """Early wrong stops of Algorithm 3, the sign of the proof's C_t, and Lemma 2 for update (10)."""
+    rng = as_generator(rng)
+    tried, found, best = _early_stop_search(rng, 0.5 * budget)
+    witnesses = []
+    if best is not None:
+        _, inst, c_hat, cell = best
+        witnesses.append(make_witness(
+            "early_stop", f"Algorithm 3 (chat = {c_hat}) stops by t = {TAU} with a non-optimal action in A_chat at "
+            f"cell {cell} with positive probability, and stays stopped: P[h*([x]_i, a) != 1] does not tend to 0",
+            {**inst.to_json(), "c_hat": str(c_hat), "tau": TAU, "cell": cell}))
+    odds_inst = Instance((((1, -1),), ((-1, 1),)), (Fraction(3, 4), Fraction(1, 4)), 0,
+                         *noise_values(Fraction(1, 10), Fraction(1, 5), 2, "aggregated"), model="aggregated")
+    witnesses.append(make_witness("theorem3_odds", "The proof's C_t = (eps - p_t(h*))/p_t(h*) with eps = 1 - chat is "
+                                  "negative once p_t(h*) > 1 - chat, so Markov's inequality does not apply",
+                                  {**odds_inst.to_json(), "c_hat": "1/2"}))
+    sample = lambda r: _sample(r, False).as_float()  # noqa: E731
+    exact_violation = lambda inst: one_step_margin(inst.as_exact()) < 0  # noqa: E731
+    lemma = search(sample, one_step_margin, 0.3 * budget, rng, confirm=exact_violation)
+    if lemma.violated:
+        shrunk = shrink(instances(region="strict", model="aggregated", assumption1=False, max_K=3, max_N=2),
+                        exact_violation, int(rng.integers(2**31))) or lemma.counterexample
+        witnesses.append(witness_of(shrunk, "update (10), several optimal actions, beta* < betahat < 1/2"))
+    verdict = verdict_of(all(w.holds for w in witnesses))
+    evidence = (f"Exact DP of Algorithm 3 (update (10), aggregated expert, beta* < betahat < 1/2, chat in "
+                f"{', '.join(map(str, C_HATS))}, priors that do not stop at t = 0): {found}/{tried} random instances stop by t = {TAU} with a non-optimal "
+                f"action in A_chat with positive probability; a stopped run is frozen, so that probability is a lower "
+                f"bound for every later t and the limit is not 0. The proof's C_t can be negative (witness). Lemma 2 "
+                f"for update (10) with several optimal actions: " + lemma.summary() + ".")
+    return CheckResult(id="theorem3", title="Theorem 3", statement=STATEMENT, repaired=None, verdict=verdict,
+                       instances=tried + lemma.tried, worst_margin=float(best[0][2]) if best else None,
+                       repaired_margin=None, evidence=evidence, witnesses=tuple(witnesses),
+                       details={"early_stop_tried": tried, "early_stop_found": found,
+                                "lemma2_update10_violations": lemma.confirmed, "lemma2_update10_tried": lemma.tried})
