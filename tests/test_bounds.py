@@ -257,6 +257,12 @@ def test_chain_world_with_overestimated_noise_meets_theorem2():
     assert r.statement("theorem2").constant == "|H|" and "claim 6" in r.statement("theorem2").verdict
 
 
+def test_neighborliness_is_computed_when_not_given():
+    hs, noise, h = _chain()
+    r = conditions(hs, noise, h, c_star=CHAIN_C_STAR)
+    assert r.neighborliness == 1 and r.condition("one_neighborly").holds
+
+
 def test_exact_noise_leaves_every_bound_silent():
     hs, noise, h = _chain(beta_hat=None)
     r = conditions(hs, noise, h, c_star=CHAIN_C_STAR, neighborliness=1)
