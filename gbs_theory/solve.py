@@ -246,22 +246,47 @@ def _expected_next(mdp, V):
     return out
 
 
+def _greedy_backup(mdp, R_t, V, policy=None):
+    """``max_a``, ``argmax_a`` (first maximiser) and, given ``policy``, the value at
+    ``policy(x)`` of ``Q = R + gamma * E[V(y) | x, a]``; each of shape (K, X).
+
+    ``R_t`` is the reward transposed to (A, X, K). Computed one action at a time on
+    contiguous (X, K) arrays: a reduction over the short last axis of a (K, X, A) array
+    is many times slower in numpy than A elementwise passes.
+    """
+    V_t = np.ascontiguousarray(V.T)
+    best = argbest = current = None
+    for a in range(mdp.n_actions):
+        q = R_t[a] + mdp.gamma * (mdp.P[a] @ V_t)
+        if best is None:
+            best, argbest = q, np.zeros(q.shape, dtype=np.int64)
+            current = q.copy() if policy is not None else None
+            continue
+        better = q > best
+        best = np.where(better, q, best)
+        argbest[better] = a
+        if policy is not None:
+            current = np.where(policy.T == a, q, current)
+    return best.T, argbest.T, None if current is None else current.T
+
+
 def _policy_iteration_stochastic(mdp, R, tau, max_iter):
     K, X, A = R.shape
     gamma = mdp.gamma
+    R_t = np.ascontiguousarray(R.transpose(2, 1, 0))
     V = R.max(axis=2)
     for _ in range(_warm_start_sweeps(gamma)):
-        V = (R + gamma * _expected_next(mdp, V)).max(axis=2)
-    policy = (R + gamma * _expected_next(mdp, V)).argmax(axis=2)
+        V = np.ascontiguousarray(_greedy_backup(mdp, R_t, V)[0])
+    policy = np.ascontiguousarray(_greedy_backup(mdp, R_t, V)[1])
     converged = np.zeros(K, dtype=bool)
     active = np.arange(K)
+    stacked = _stacked_transitions(mdp)
     for _ in range(max_iter):
-        V[active] = _evaluate_policies(mdp, R[active], policy[active])
-        Q = R[active] + gamma * _expected_next(mdp, V[active])
-        current = np.take_along_axis(Q, policy[active][:, :, None], axis=2)[:, :, 0]
-        improve = Q.max(axis=2) > current + tau[active][:, None]
+        V[active] = _evaluate_policies(mdp, R[active], policy[active], stacked)
+        best, argbest, current = _greedy_backup(mdp, R_t[:, :, active], V[active], policy[active])
+        improve = best > current + tau[active][:, None]
         changed = improve.any(axis=1)
-        new_policy = np.where(improve, Q.argmax(axis=2), policy[active])
+        new_policy = np.where(improve, argbest, policy[active])
         policy[active] = new_policy
         converged[active[~changed]] = True
         active = active[changed]
@@ -285,8 +310,11 @@ def _warm_start_sweeps(gamma):
     return 0 if gamma == 0 else int(np.ceil(np.log(1e-2) / np.log(gamma)))
 
 
-def _evaluate_policies(mdp, R, policy):
-    """Exact values ``V = (I - gamma P_pi)^{-1} r_pi`` of a batch of policies; (K, X)."""
+def _evaluate_policies(mdp, R, policy, stacked):
+    """Exact values ``V = (I - gamma P_pi)^{-1} r_pi`` of a batch of policies; (K, X).
+
+    ``stacked`` is :func:`_stacked_transitions` of ``mdp`` (sparse MDPs) or None.
+    """
     K, X, _ = R.shape
     r_pi = np.take_along_axis(R, policy[:, :, None], axis=2)[:, :, 0]
     distinct, inverse = np.unique(policy, axis=0, return_inverse=True)
@@ -294,18 +322,23 @@ def _evaluate_policies(mdp, R, policy):
     V = np.empty((K, X))
     for j, pi in enumerate(distinct):
         members = np.flatnonzero(inverse == j)
-        V[members] = _solve_policy(mdp, pi, r_pi[members].T).T
+        V[members] = _solve_policy(mdp, pi, r_pi[members].T, stacked).T
     return V
 
 
-def _solve_policy(mdp, pi, rhs):
+def _stacked_transitions(mdp):
+    """The sparse ``P[a]`` stacked into one CSR matrix of shape (A * X, X), or None if dense.
+
+    Row ``a * X + x`` is ``P[a][x, :]``, so ``P_pi`` is one row selection.
+    """
+    return sp.vstack(mdp.P, format="csr") if mdp.is_sparse else None
+
+
+def _solve_policy(mdp, pi, rhs, stacked):
     X = mdp.n_states
     rows = np.arange(X)
     if mdp.is_sparse:
-        P_pi = sp.csr_array((X, X))
-        for a in range(mdp.n_actions):
-            mask = sp.diags_array((pi == a).astype(float))
-            P_pi = P_pi + mask @ mdp.P[a]
+        P_pi = stacked[pi * X + rows]
         lhs = sp.eye_array(X, format="csc") - mdp.gamma * sp.csc_array(P_pi)
         return spla.splu(lhs).solve(rhs)
     P_pi = mdp.P[pi, rows, :]
