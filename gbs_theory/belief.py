@@ -15,9 +15,9 @@ Speed. :class:`Beliefs` holds ``T`` posteriors as rows of a ``(T, K)`` array, an
 ``delta`` for all of them is one matrix product ``p @ M`` with the membership matrix
 ``M[k, a * N + i] = 1[a in A_k([x]_i)]`` (action-major columns, so the reshape to
 ``(T, A, N)`` and the max over actions read contiguous memory). The product runs in
-``dtype``: float32 halves the memory traffic of the large spaces (the driver's) and its
-rounding, at most about ``K * 2**-24`` on ``delta``, stays below the default tie tolerance
-:data:`TIE_ATOL`; the posteriors themselves stay float64. :class:`Belief` is the one-trial
+``dtype`` on the posteriors rounded to a grid on which it is exact (:func:`action_mass`):
+float32 halves the memory traffic of the large spaces (the driver's), and hypotheses
+that lost all their mass drop out of it; the posteriors themselves stay float64. :class:`Belief` is the one-trial
 value object: every method is the batched one with ``T = 1`` (in float64).
 """
 
@@ -39,10 +39,15 @@ __all__ = ["Belief", "Beliefs", "TIE_ATOL", "membership_matrix", "action_mass", 
 TIE_ATOL = 1e-5
 """Default tolerance of the ties in ``A*`` and in ``argmin W``: values within it are equal.
 
-It is far below any difference a single answer makes (``(gammahat - betahat) / ...``
-moves ``f`` by orders of magnitude more) and above the float32 rounding of ``delta``."""
+A single answer moves ``f`` by orders of magnitude more; in float32, ``delta`` is exact
+for the posterior rounded to multiples of ``2**-23`` (:func:`action_mass`), so rounding
+never makes a tie depend on the batch a row is in."""
 
 _MEMBERSHIP = weakref.WeakKeyDictionary()
+
+# Below this fraction of hypotheses with mass, copying their rows of M costs less than
+# multiplying by the zeros of the others (the result is the same, see action_mass).
+_DENSE_FRACTION = 0.7
 
 
 def membership_matrix(hs, dtype=np.float32):
@@ -61,7 +66,16 @@ def membership_matrix(hs, dtype=np.float32):
 
 
 def action_mass(hs, probabilities, dtype=np.float32):
-    """``delta(p, i, a)`` (eq. 14) for a batch of posteriors.
+    """``delta(p, i, a)`` (eq. 14) for a batch of posteriors, exactly for ``p`` on a grid.
+
+    Each ``p(h)`` is first rounded to the nearest multiple of ``2**-m``, with ``m`` the
+    mantissa bits of ``dtype`` (23 for float32, 52 for float64). Every partial sum of
+    such numbers (below 2) is then exactly representable, so the product is *exact* for
+    the rounded posterior, whatever the order of summation: the same row gives the same
+    ``delta`` in any batch, with any BLAS kernel, and hypotheses whose rounded mass is 0
+    in every row can be left out of the product without changing a bit. The price is
+    ``|delta - delta_exact| <= K * 2**-(m+1)``, at most ``3e-5`` for 500 hypotheses in
+    float32 and ``1e-13`` in float64.
 
     Parameters
     ----------
@@ -77,17 +91,30 @@ def action_mass(hs, probabilities, dtype=np.float32):
     """
     K, N, A = hs.signs.shape
     M = membership_matrix(hs, dtype)
-    return (probabilities.astype(dtype, copy=False) @ M).reshape(-1, A, N).transpose(0, 2, 1)
+    scale = 2.0 ** np.finfo(dtype).nmant
+    q = (np.rint(np.asarray(probabilities, dtype=np.float64) * scale) / scale).astype(dtype)
+    live = (q > 0).any(axis=0)
+    n_live = int(live.sum())
+    if n_live < _DENSE_FRACTION * K:
+        delta = q[:, live] @ M[live]
+    else:
+        delta = q @ M
+    return delta.reshape(-1, A, N).transpose(0, 2, 1)
 
 
 def weighted_prediction(delta):
-    """``W(p, i) = max_a (2 delta(p, i, a) - 1)``; ``delta`` (T, N, A) to W (T, N)."""
-    return 2.0 * delta.max(axis=2) - 1.0
+    """``W(p, i) = max_a (2 delta(p, i, a) - 1)``; ``delta`` (T, N, A) to W (T, N).
+
+    Reduces over the actions in the ``(T, A, N)`` layout of :func:`action_mass` (a
+    reduction along a strided axis of length A is many times slower).
+    """
+    return 2.0 * delta.transpose(0, 2, 1).max(axis=1) - 1.0
 
 
 def predicted_actions(delta, atol=TIE_ATOL):
     """``A*(p, i)``: the actions whose ``f = 2 delta - 1`` is within ``atol`` of ``W``; (T, N, A) bool."""
-    return delta >= delta.max(axis=2, keepdims=True) - atol / 2.0
+    d = delta.transpose(0, 2, 1)
+    return (d >= d.max(axis=1, keepdims=True) - atol / 2.0).transpose(0, 2, 1)
 
 
 def _assumption1(hs):

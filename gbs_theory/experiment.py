@@ -153,7 +153,8 @@ def policy_metrics(problem):
         r_star = np.broadcast_to(r_star[:, :, None], r_star.shape + (mdp.n_actions,))
     v_star = q_values(mdp, r_star)[0].max(axis=1)
     distinct, inverse = np.unique(policies, axis=0, return_inverse=True)
-    values = np.stack([policy_values(mdp, r_star, pi)[0] for pi in distinct])
+    values = policy_values(mdp, np.broadcast_to(r_star[:, None], (1, distinct.shape[0]) + r_star.shape[1:]),
+                           distinct)[0]
     loss = (v_star[None, :] - values).mean(axis=1)[inverse.ravel()]
     return accuracy.astype(np.int64), loss
 

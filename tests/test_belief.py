@@ -106,15 +106,22 @@ def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, seed):
                                    weighted_prediction(batch.action_mass(np.float64))[t], atol=1e-12)
 
 
-@given(hs=hypothesis_spaces(), seed=seeds)
-def test_float32_product_agrees_with_float64_within_the_tie_tolerance(hs, seed):
-    p = np.random.default_rng(seed).dirichlet(np.ones(hs.n_hypotheses), size=3)
+@given(hs=hypothesis_spaces(), seed=seeds, dead=st.integers(0, 3))
+def test_the_product_is_exact_on_its_grid_and_independent_of_the_batch(hs, seed, dead):
+    rng = np.random.default_rng(seed)
+    p = rng.dirichlet(np.ones(hs.n_hypotheses), size=4)
+    p[:, :min(dead, hs.n_hypotheses - 1)] = 0.0
+    p /= p.sum(axis=1, keepdims=True)
     d32 = action_mass(hs, p, np.float32)
+    # exact for p rounded to multiples of 2**-23: the float64 sum of the rounded values, bit for bit
+    q = np.rint(p * 2.0**23) / 2.0**23
+    np.testing.assert_array_equal(d32, np.einsum("tk,kia->tia", q, (hs.signs > 0).astype(float)))
+    for t in range(4):
+        np.testing.assert_array_equal(action_mass(hs, p[t:t + 1], np.float32)[0], d32[t])
     d64 = action_mass(hs, p, np.float64)
-    assert np.abs(d32 - d64).max() < 1e-6
-    # delta as defined by eq. (14), directly from the signs
+    assert np.abs(d32 - d64).max() <= hs.n_hypotheses * 2.0**-24
+    # delta as defined by eq. (14), directly from the signs, and f = sum_h p(h) h(x, a) = 2 delta - 1
     np.testing.assert_allclose(d64, np.einsum("tk,kia->tia", p, (hs.signs > 0).astype(float)), atol=1e-12)
-    # f = sum_h p(h) h(x, a) = 2 delta - 1
     np.testing.assert_allclose(weighted_prediction(d64), np.einsum("tk,kia->tia", p, hs.signs).max(axis=2),
                                atol=1e-12)
 

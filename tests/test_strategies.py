@@ -101,9 +101,13 @@ def test_iqbc_vote_entropy_by_hand_and_the_three_committees():
     assert IQBC(committee="sampled", committee_size=2000).select(b, 0).index == 2
 
 
-def test_vote_entropy_normalises_approval_votes():
-    # one hypothesis approving both actions: votes (1, 1) -> shares (1/2, 1/2)
-    np.testing.assert_allclose(vote_entropy(np.array([[[1.0, 1.0], [1.0, 0.0]]])), [[np.log(2), 0.0]])
+def test_vote_entropy_with_approval_votes():
+    # a committee agreeing that both actions are optimal: no disagreement as printed,
+    # shares (1/2, 1/2) once normalised; half the mass approving action 1 as well: 0.5 log 2
+    votes = np.array([[[1.0, 1.0], [1.0, 0.0], [1.0, 0.5]]])
+    np.testing.assert_allclose(vote_entropy(votes), [[0.0, 0.0, 0.5 * np.log(2)]], atol=1e-15)
+    np.testing.assert_allclose(vote_entropy(votes, normalised=True),
+                               [[np.log(2), 0.0, -(2 / 3 * np.log(2 / 3) + 1 / 3 * np.log(1 / 3))]])
 
 
 def _random_problem(seed, X=4, A=3, K=12):
@@ -188,7 +192,8 @@ def test_rows_do_not_depend_on_their_batch(hs, seed):
     rng = np.random.default_rng(seed)
     p = rng.dirichlet(np.ones(hs.n_hypotheses), size=3)
     batch = Beliefs(hs, np.log(p))
-    for s in (GBS(version=1), GBS(version=2), GBS(version=3), IQBC(), IQBC(committee="sampled"), RandomQueries()):
+    for s in (GBS(version=1), GBS(version=2), GBS(version=3), IQBC(), IQBC(committee="sampled"),
+              IQBC(votes="normalised"), RandomQueries()):
         together = s.select_batch(batch, [np.random.default_rng([seed, t]) for t in range(3)]).index
         alone = [s.select(Belief(hs, p[t]), np.random.default_rng([seed, t])).index for t in range(3)]
         np.testing.assert_array_equal(together, alone)
@@ -204,6 +209,7 @@ BAD = [
     ("gbs-c-star-range", lambda: GBS(c_star=2.0), "'c_star' parameter of GBS"),
     ("iqbc-committee", lambda: IQBC(committee="all"), "'committee' parameter of IQBC"),
     ("iqbc-size", lambda: IQBC(committee_size=0), "'committee_size' parameter of IQBC"),
+    ("iqbc-votes", lambda: IQBC(votes="split"), "'votes' parameter of IQBC"),
     ("random-feedback", lambda: RandomQueries(feedback="actions"), "'feedback' parameter of RandomQueries"),
     ("reward-criterion", lambda: RewardQueries(criterion="gap"), "'criterion' parameter of RewardQueries"),
     ("reward-sigma", lambda: RewardQueries(sigma_hat=0.0), "'sigma_hat' parameter of RewardQueries"),
@@ -217,3 +223,27 @@ BAD = [
 def test_bad_inputs(call, message):
     with pytest.raises(InvalidInputError, match=message):
         call()
+
+
+@settings(max_examples=10)
+@given(seed=seeds)
+def test_policy_values_solve_the_bellman_equation(seed):
+    from gbs_theory.strategies.emg import policy_values
+
+    rng = np.random.default_rng(seed)
+    X, A = 6, 3
+    P = rng.random((A, X, X)) * (rng.random((A, X, X)) < 0.5)
+    P[:, :, 0] += 1e-3
+    P /= P.sum(axis=2, keepdims=True)
+    nxt = rng.integers(X, size=(X, A))
+    R = rng.normal(size=(2, X, A))
+    pis = rng.integers(A, size=(3, X))
+    import scipy.sparse as sp
+
+    sparse = FiniteMDP([sp.csr_array(P[a]) for a in range(A)], 0.9)
+    for mdp in (FiniteMDP(P, 0.9), sparse, FiniteMDP.from_next_state(nxt, 0.9)):
+        Pd = mdp.dense_transitions()
+        V = policy_values(mdp, np.broadcast_to(R[:, None], (2, 3, X, A)), pis)
+        for p, pi in enumerate(pis):
+            v = V[:, p]
+            np.testing.assert_allclose(v, R[:, np.arange(X), pi] + 0.9 * v @ Pd[pi, np.arange(X)].T, atol=1e-9)

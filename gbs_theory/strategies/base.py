@@ -115,11 +115,16 @@ def uniforms(rngs, n):
 def choose(mask, u):
     """The ``floor(u * count)``-th true entry of each row of ``mask`` (T, n): a uniform pick.
 
-    Rows without a true entry give 0; ``u`` has shape (T,).
+    Rows without a true entry give 0; ``u`` has shape (T,). Costs ``O(T n)`` once, by
+    reading the true entries in row order.
     """
     count = mask.sum(axis=1)
     k = np.minimum((u * count).astype(np.int64), np.maximum(count - 1, 0))
-    return np.argmax(np.cumsum(mask, axis=1) > k[:, None], axis=1)
+    _, cols = np.nonzero(mask)
+    if cols.size == 0:
+        return np.zeros(mask.shape[0], dtype=np.int64)
+    starts = np.cumsum(count) - count
+    return np.where(count > 0, cols[np.minimum(starts + k, cols.size - 1)], 0)
 
 
 def tied_choice(mask, u, tie):

@@ -178,9 +178,9 @@ class GBS(QueryStrategy):
         else:
             c = _c_star(hs) if self.c_star is None else self.c_star
         above = W > c + self.atol
-        codes = np.packbits(predicted_actions(delta, self.atol), axis=2, bitorder="little")
-        codes = codes.view(np.uint8).reshape(W.shape[0], W.shape[1], -1)
-        differ = (codes[:, pairs[:, 0]] != codes[:, pairs[:, 1]]).any(axis=2)
+        predicted = predicted_actions(delta, self.atol).transpose(0, 2, 1)
+        codes = np.packbits(predicted, axis=1, bitorder="little").reshape(W.shape[0], -1, W.shape[1])
+        differ = (codes[:, :, pairs[:, 0]] != codes[:, :, pairs[:, 1]]).any(axis=1)
         qualify = above[:, pairs[:, 0]] & above[:, pairs[:, 1]] & differ
         e = tied_choice(qualify, u[:, 1], self.pair_rule)
         side = (u[:, 2] >= 0.5).astype(np.int64)

@@ -17,9 +17,17 @@ votes never change with the data and IQBC queries the same state forever. A comm
 * ``"literal"``: the paper's formula, every hypothesis of H with weight ``1 / |H|``.
 
 Several optimal actions. A hypothesis votes for every action of ``A_h(x)`` (approval), so
-``sum_a n(x, a)`` can exceed the committee's weight and ``n / |H|`` is no distribution;
-the vote shares are normalised, ``v(x, a) = n(x, a) / sum_b n(x, b)``, which is the
-paper's formula under Assumption 1 and a proper entropy in general.
+``sum_a n(x, a)`` can exceed the committee's weight and ``v = n / |H|`` is no
+distribution. Two readings (``votes``):
+
+* ``"printed"`` (default): the paper's sum ``-sum_a v log v`` with ``v(x, a) = n(x, a)``
+  as it stands. Each term vanishes exactly when the committee agrees on whether ``a`` is
+  optimal (``v`` is 0 or 1), so ``V_E(x) = 0`` whenever the committee agrees on the whole
+  set ``A_h(x)``; under Assumption 1 it is the Shannon entropy of the votes;
+* ``"normalised"``: the entropy of ``v / sum_b v``, a distribution; but then a state
+  where every member finds all actions optimal has the largest possible entropy
+  ``log |A|`` although the committee agrees, and IQBC keeps asking about it (on the
+  driver domain it never identifies ``h*``).
 """
 
 import numbers
@@ -34,14 +42,24 @@ from .base import Queries, QueryStrategy, check_tie, tied_choice, uniforms
 __all__ = ["IQBC", "vote_entropy"]
 
 _COMMITTEES = ("posterior", "sampled", "literal")
+_VOTES = ("printed", "normalised")
 
 
-def vote_entropy(votes):
-    """``V_E = -sum_a v log v`` of the normalised ``votes`` (T, N, A) -> (T, N), with ``0 log 0 = 0``."""
-    v = votes / votes.sum(axis=2, keepdims=True)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        terms = np.where(v > 0, v * np.log(v), 0.0)
-    return -terms.sum(axis=2)
+def vote_entropy(votes, normalised=False):
+    """``V_E = -sum_a v log v`` of the vote shares ``votes`` (T, N, A) -> (T, N), with ``0 log 0 = 0``.
+
+    With ``normalised``, of ``v / s`` with ``s = sum_a v``: ``log s - (1 / s) sum_a v log v``.
+    Computed in the ``(T, A, N)`` layout of :func:`~gbs_theory.belief.action_mass`.
+    """
+    n = votes.transpose(0, 2, 1)
+    v_log_v = np.maximum(n, np.finfo(n.dtype).tiny)
+    np.log(v_log_v, out=v_log_v)
+    v_log_v *= n
+    total = v_log_v.sum(axis=1)
+    if not normalised:
+        return -total
+    s = n.sum(axis=1)
+    return np.log(s) - total / s
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,6 +72,8 @@ class IQBC(QueryStrategy):
         Who votes (see the module notes).
     committee_size : int, default 20
         Members drawn from the posterior for ``committee="sampled"``.
+    votes : {"printed", "normalised"}, default "printed"
+        How approval votes for several optimal actions enter the entropy (module notes).
     tie : {"random", "first"}, default "random"
         Which cell among those within ``atol`` of the largest entropy.
     atol : float
@@ -63,6 +83,7 @@ class IQBC(QueryStrategy):
 
     committee: str = "posterior"
     committee_size: int = 20
+    votes: str = "printed"
     tie: str = "random"
     atol: float = TIE_ATOL
     dtype: object = np.float32
@@ -72,18 +93,21 @@ class IQBC(QueryStrategy):
         if self.committee not in _COMMITTEES:
             fail("committee", owner, f"be one of {_COMMITTEES}", repr(self.committee))
         check_scalar(self.committee_size, "committee_size", owner, kind=numbers.Integral, low=1)
+        if self.votes not in _VOTES:
+            fail("votes", owner, f"be one of {_VOTES}", repr(self.votes))
         check_tie(self.tie, owner)
         check_scalar(self.atol, "atol", owner, low=0.0)
 
     @property
     def name(self):
-        return "IQBC" if self.committee == "posterior" else f"IQBC-{self.committee}"
+        parts = [p for p, default in ((self.committee, "posterior"), (self.votes, "printed")) if p != default]
+        return "-".join(["IQBC"] + parts)
 
     def select_batch(self, beliefs, rngs):
         self._check_batch(beliefs, rngs)
         u = uniforms(rngs, 1)[:, 0]
         weights = self._weights(beliefs, rngs)
-        entropy = vote_entropy(action_mass(beliefs.hs, weights, self.dtype).astype(np.float64))
+        entropy = vote_entropy(action_mass(beliefs.hs, weights, self.dtype), self.votes == "normalised")
         best = entropy >= entropy.max(axis=1, keepdims=True) - self.atol
         cells = tied_choice(best, u, self.tie)
         return Queries(cells.astype(np.int64), np.zeros(cells.shape, dtype=bool))
