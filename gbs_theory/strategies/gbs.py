@@ -36,41 +36,21 @@ def argmin_cells(W, u, tie="random", atol=TIE_ATOL):
 
 
 def one_neighbour_pairs(hs):
-    """The pairs of 1-neighbour cells (Definition 1 with k = 1), shape (E, 2), ``i < j``.
+    """The edges of the 1-neighbour graph (Definition 1, :func:`~gbs_theory.neighborhood.neighbor_graph`).
 
-    Cells of the coarsest partition differ under at least one hypothesis, so 1-neighbours
-    differ under exactly one, ``k``: they agree on the sign table with row ``k`` removed.
-    For each ``k`` the cells are grouped by a random 64-bit projection of that table
-    (``O(K N A)`` per ``k`` with a sort), and every candidate pair is then checked exactly,
-    so a hash collision cannot produce a wrong pair. Cached per space.
+    Returns
+    -------
+    ndarray of int64, shape (E, 2)
+        The pairs ``(i, j)``, ``i < j``, sorted; cached per space.
     """
-    if hs in _PAIRS:
-        return _PAIRS[hs]
-    K, N, A = hs.signs.shape
-    rng = np.random.default_rng(0)
-    weights = rng.integers(0, 2**63, size=(K, A), dtype=np.uint64)
-    with np.errstate(over="ignore"):
-        per_k = np.einsum("kia,ka->ki", (hs.signs > 0).astype(np.uint64), weights)
-        total = per_k.sum(axis=0)
-    found = set()
-    for k in range(K):
-        with np.errstate(over="ignore"):
-            key = total - per_k[k]
-        order = np.argsort(key, kind="stable")
-        same = np.flatnonzero(key[order][1:] == key[order][:-1])
-        for s in same:
-            start = s
-            while start > 0 and key[order[start - 1]] == key[order[s]]:
-                start -= 1
-            for a in order[start:s + 1]:
-                b = order[s + 1]
-                found.add((min(a, b), max(a, b)))
-    pairs = sorted(p for p in found
-                   if (hs.signs[:, p[0]] != hs.signs[:, p[1]]).any(axis=1).sum() == 1)
-    out = np.array(pairs, dtype=np.int64).reshape(-1, 2)
-    out.setflags(write=False)
-    _PAIRS[hs] = out
-    return out
+    if hs not in _PAIRS:
+        from ..neighborhood import neighbor_graph
+
+        edges = sorted((min(i, j), max(i, j)) for i, j in neighbor_graph(hs, 1).edges())
+        out = np.array(edges, dtype=np.int64).reshape(-1, 2)
+        out.setflags(write=False)
+        _PAIRS[hs] = out
+    return _PAIRS[hs]
 
 
 def _c_star(hs):
