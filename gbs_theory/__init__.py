@@ -1,8 +1,37 @@
-"""gbs-theory: the theory of GBS-IRL (Melo & Lopes), made computable and testable."""
+"""gbs-theory: the theory of GBS-IRL (Melo & Lopes), made computable and testable.
 
+The modules follow the paper's pipeline, each using only those before it:
+MDP (:mod:`.mdp`) -> optimal action sets (:mod:`.solve`) -> hypothesis space and its cells
+(:mod:`.hypotheses`) -> neighbourhood graph (:mod:`.neighborhood`) and coherence LP
+(:mod:`.coherence`) -> bounds (:mod:`.bounds`); and beliefs (:mod:`.belief`) + strategies
+(:mod:`.strategies`) + expert (:mod:`.expert`) -> runs (:mod:`.experiment`) -> summaries
+(:mod:`.summary`) -> reports (:mod:`.report`).
+"""
+
+from . import domains
+from .belief import Belief, Beliefs
+from .bounds import (conditions, epsilon, epsilon_printed, expected_eta, rate_lambda, sample_complexity,
+                     theorem2_bound)
 from .errors import (AssumptionViolationError, AssumptionWarning, ConvergenceWarning, GBSError, GBSWarning,
                      InvalidInputError, SolverError)
+from .experiment import ExperimentResult, run_experiment
+from .expert import NoisyExpert
+from .hypotheses import HypothesisSpace
 from .mdp import FiniteMDP
+from .neighborhood import is_k_neighborly, neighbor_graph, neighborliness
+from .noise import NoiseModel
+from .problem import Problem, make_problem
 from .solve import bellman_residual, optimal_action_sets, q_values
+from .strategies import EMG, GBS, IQBC, RandomQueries, RewardQueries
+from .summary import summarize, wilson_interval
 
 __version__ = "0.1.0"
+
+__all__ = [
+    "AssumptionViolationError", "AssumptionWarning", "Belief", "Beliefs", "ConvergenceWarning", "EMG",
+    "ExperimentResult", "FiniteMDP", "GBS", "GBSError", "GBSWarning", "HypothesisSpace", "IQBC",
+    "InvalidInputError", "NoiseModel", "NoisyExpert", "Problem", "RandomQueries", "RewardQueries", "SolverError",
+    "bellman_residual", "conditions", "domains", "epsilon", "epsilon_printed", "expected_eta", "is_k_neighborly",
+    "make_problem", "neighbor_graph", "neighborliness", "optimal_action_sets", "q_values", "rate_lambda",
+    "run_experiment", "sample_complexity", "summarize", "theorem2_bound", "wilson_interval",
+]
