@@ -1,0 +1,127 @@
+"""Situations 1-3 of Appendix A.4 (the pair query of Algorithm 1), claim 7.
+
+For a 1-neighbour pair (i, j) with ``A*(p, [x]_i) != A*(p, [x]_j)``, queried with
+probability 1/2 each, the proof bounds ``E[eta | F_t, x in {i, j}]`` by
+
+* Situation 1 (exactly one of ``A*(p, i) = {a*_i}``, ``A*(p, j) = {a*_j}``): ``1 - eps/4``;
+* Situation 2 (neither): ``1 - eps/2``;
+* Situation 3 (both): ``1 - (eps/2)(1 - p(h*))``, using the step "``h([x]_i, a*_i) =
+  -h([x]_j, a*_j)`` for every h != h*",
+
+where ``a*_i`` is h*'s optimal action at ``[x]_i``. Each constant is compared exactly with
+``E[eta]`` (eqs. 16-17, answers enumerated) on random Assumption-1 instances, and the
+step of Situation 3 is tested for every hypothesis.
+"""
+
+from gbs_theory._rng import as_generator
+
+from .eq9 import expected_eta
+from .exact import Instance, epsilon_closed_form, neighbour_counts, predicted_sets, scores
+from .instances import noise_values, random_betas, random_prior, random_signs
+from .result import CheckResult, verdict_of
+from .search import Clock
+from .witness import evaluator, make_witness
+
+__all__ = ["check", "situation", "STATEMENT"]
+
+STATEMENT = ("Appendix A.4, Situations 1-3 of a 1-neighbour pair query: E[eta | F_t, x in {[x]_i, [x]_j}] <= 1 - eps/4, "
+             "1 - eps/2 and 1 - (eps/2)(1 - p_t(h*)) respectively; in Situation 3, h([x]_i, a*_i) = -h([x]_j, a*_j) "
+             "for every h != h*.")
+
+
+def situation(inst, p, i, j):
+    """1, 2 or 3 for the pair (i, j) at belief p (Appendix A.4)."""
+    sets = predicted_sets(scores(inst, p))
+    star = inst.signs[inst.true]
+    hits = sum(sets[c] == frozenset({star[c].index(1)}) for c in (i, j))
+    return {1: 1, 0: 2, 2: 3}[hits]
+
+
+def bound(inst, p, s):
+    eps = epsilon_closed_form(inst.beta_star, inst.beta_hat, inst.gamma_hat)
+    return {1: 1 - eps / 4, 2: 1 - eps / 2, 3: 1 - eps / 2 * (1 - p[inst.true])}[s]
+
+
+def pair_eta(inst, p, i, j):
+    return (expected_eta(inst, p, i) + expected_eta(inst, p, j)) / 2
+
+
+def step_breakers(inst, i, j):
+    """Hypotheses h != h* with ``h(i, a*_i) != -h(j, a*_j)``."""
+    star = inst.signs[inst.true]
+    ai, aj = star[i].index(1), star[j].index(1)
+    return [k for k in range(inst.K) if k != inst.true and inst.signs[k][i][ai] != -inst.signs[k][j][aj]]
+
+
+@evaluator("situation_bound")
+def _evaluate_bound(data):
+    inst = Instance.from_json(data)
+    i, j = data["pair"]
+    return pair_eta(inst, inst.prior, i, j), bound(inst, inst.prior, situation(inst, inst.prior, i, j)), "<="
+
+
+@evaluator("situation3_step")
+def _evaluate_step(data):
+    """``h(i, a*_i) + h(j, a*_j)`` for the named hypothesis; the proof says 0."""
+    inst = Instance.from_json(data)
+    i, j = data["pair"]
+    star = inst.signs[inst.true]
+    h = inst.signs[data["hypothesis"]]
+    return h[i][star[i].index(1)] + h[j][star[j].index(1)], 0, "=="
+
+
+def check(rng=None, budget=6.0):
+    """All qualifying pairs of random instances and beliefs; constants and the Situation 3 step."""
+    rng = as_generator(rng)
+    clock = Clock(budget)
+    cases = {1: 0, 2: 0, 3: 0}
+    worst = {1: float("inf"), 2: float("inf"), 3: float("inf")}
+    violations, steps, step_fail = [], {}, {}
+    step_w = None
+    tried = 0
+    while tried < 20 or not clock.expired():
+        signs = random_signs(rng, K=(2, 5), N=(2, 4), A=(2, 4), assumption1=True)
+        m, true = len(signs[0][0]), int(rng.integers(len(signs)))
+        inst = Instance(signs, random_prior(rng, len(signs), "tied"), true,
+                        *noise_values(*random_betas(rng, "strict", m), m))
+        tried += 1
+        sets = predicted_sets(scores(inst, inst.prior))
+        d = neighbour_counts(signs)
+        for i in range(inst.N):
+            for j in range(i + 1, inst.N):
+                if d[i][j] > 1 or sets[i] == sets[j]:
+                    continue
+                s = situation(inst, inst.prior, i, j)
+                cases[s] += 1
+                margin = bound(inst, inst.prior, s) - pair_eta(inst, inst.prior, i, j)
+                worst[s] = min(worst[s], float(margin))
+                data = {**inst.to_json(), "pair": [i, j]}
+                if margin < 0:
+                    violations.append(make_witness("situation_bound", f"Situation {s}: E[eta] exceeds the bound", data))
+                if s == 3:
+                    steps[m] = steps.get(m, 0) + 1
+                    breakers = step_breakers(inst, i, j)
+                    if breakers:
+                        step_fail[m] = step_fail.get(m, 0) + 1
+                        if step_w is None or inst.K * inst.N * m < _size(step_w):
+                            step_w = make_witness("situation3_step", f"Situation 3 with m = {m}: a hypothesis other "
+                                                  "than h* has h(i, a*_i) = h(j, a*_j) = -1",
+                                                  {**data, "hypothesis": breakers[0]})
+    ok = not violations and step_fail.get(2, 0) == 0 and any(step_fail.get(m, 0) for m in (3, 4))
+    evidence = (f"{tried} random instances (Assumption 1, m = 2..4, beta* < betahat < 1/m, tied priors), every "
+                f"1-neighbour pair with different A*: cases per situation {cases}; worst exact margin of the bound per "
+                f"situation { {k: round(v, 6) for k, v in worst.items()} }; bound violations {len(violations)}. "
+                f"Situation 3's step 'h([x]_i, a*_i) = -h([x]_j, a*_j) for h != h*' failed in (m: failures/cases) "
+                f"{ {m: f'{step_fail.get(m, 0)}/{n}' for m, n in sorted(steps.items())} }: only the sum <= 0 is "
+                "needed, and it holds, since h != h* plays the same action on both cells.")
+    witnesses = tuple(violations[:1]) + ((step_w,) if step_w else ())
+    return CheckResult(id="claim7", title="Claim 7 (Appendix A.4, Situations 1-3)", statement=STATEMENT,
+                       repaired=None, verdict=verdict_of(ok), instances=sum(cases.values()),
+                       worst_margin=min(worst.values()), repaired_margin=None, evidence=evidence, witnesses=witnesses,
+                       details={"cases": cases, "worst": worst, "step_failures": step_fail, "step_cases": steps})
+
+
+def _size(w):
+    s = w.instance["signs"]
+    return len(s) * len(s[0]) * len(s[0][0])
+
