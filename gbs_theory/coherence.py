@@ -1,0 +1,619 @@
+"""The coherence parameter c* of a hypothesis space, as certified zero-sum game values.
+
+For each action ``a`` let ``M_a[h, i] = h([x]_i, a)`` in {-1, +1} (shape (K, N)). The
+coherence of ``a`` is (``../shared/theory.md``, Section 1)
+
+    c_a = min_{mu in Delta(Xi)} max_{h in H} sum_i h([x]_i, a) mu(X_i),   c* = max_a c_a,
+
+the value of the zero-sum game in which a minimiser picks a cell and a maximiser a
+hypothesis. By the minimax theorem any pair of mixed strategies ``mu`` (over cells) and
+``q`` (over hypotheses) brackets it,
+
+    min_i (q^T M_a)_i  <=  c_a  <=  max_h (M_a mu)_h,
+
+so a solution is *certified* by recomputing both sides from ``q`` and ``mu`` on the whole
+matrix, whatever the solver said. Since every entry is +-1, ``c_a`` lies in [-1, 1].
+
+Exact shortcuts, no LP needed:
+
+* ``c_a = 1`` iff some hypothesis has ``a`` optimal in every cell (a row of +1; claim 9);
+* ``c_a = -1`` iff some cell has ``a`` optimal for no hypothesis (a column of -1);
+* otherwise ``-1 < c_a < 1`` and the game has no saddle point in pure strategies.
+
+Reduction (exact). Identical columns (cells) merge; a column that dominates another
+entrywise is never needed by the minimiser (it prefers the smaller column); a row
+dominated by another never matters for the maximiser; removing one kind can create the
+other, so both are repeated until nothing changes. The certificate is recomputed on the
+unreduced matrix, so the reduction is checked too.
+
+Solution. The reduced LP ``min t  s.t.  M mu <= t 1, 1^T mu = 1, mu >= 0`` is built in
+cvxpy and solved with Clarabel by default; the duals of ``M mu <= t`` are ``q``. Because
+``1^T mu = 1``, each row is written with whichever of its +1 or -1 entries are fewer
+(``M mu = 2 P mu - 1 = 1 - 2 (1 - P) mu``), which keeps the constraint matrix sparse. On
+large spaces (the driver domain has N = 16,875 cells and K = 500 hypotheses, and little
+domination) a direct solve is slow, so by default the LP is solved by *double oracle*
+(row and column generation): solve the game restricted to a few rows and columns, add the
+rows and columns that best respond to the restricted solution on the whole matrix, and
+stop when the certificate closes. It terminates (the sets only grow) with the exact value
+up to the solver's accuracy. Only an ``OPTIMAL`` status is accepted: cvxpy reports
+Clarabel's iteration limit as ``USER_LIMIT``, a status it counts as "solution present".
+"""
+
+import numbers
+import time
+import warnings
+from dataclasses import dataclass
+from fractions import Fraction
+
+import cvxpy as cp
+import numba as nb
+import numpy as np
+import scipy.sparse as sp
+
+from ._validation import check_scalar, fail
+from .errors import AssumptionViolationError, InvalidInputError, SolverError
+from .hypotheses import HypothesisSpace, _rows_first_appearance
+
+__all__ = ["CoherenceResult", "GameSolution", "coherence", "nowak_coherence", "solve_game", "reduce_game"]
+
+_METHODS = ("oracle", "direct")
+
+# Exactly representable margin (2^-30) around the floating-point optimum within which the
+# exact check re-evaluates rows and columns: the float rounding of a sum of at most 10^6
+# terms of size <= 1 is far below it.
+_EXACT_MARGIN = 2.0 ** -30
+
+
+@dataclass(frozen=True)
+class GameSolution:
+    """A certified solution of a zero-sum game with a +-1 payoff matrix ``G`` (R, C).
+
+    The row player maximises, the column player minimises; the value is
+    ``min_mu max_h (G mu)_h = max_q min_i (q^T G)_i``.
+
+    Attributes
+    ----------
+    value : float
+        The value; ``(lower + upper) / 2``, exact when ``lower == upper``.
+    lower, upper : float
+        ``min_i (q^T G)_i <= value <= max_h (G mu)_h``, recomputed in numpy on the whole
+        matrix from ``q`` and ``mu``.
+    mu : ndarray of float64, shape (C,)
+        The minimiser's strategy, a distribution over columns.
+    q : ndarray of float64, shape (R,)
+        The maximiser's strategy, a distribution over rows.
+    method : str
+        ``"row of +1"``, ``"column of -1"`` (exact shortcuts), ``"oracle"`` or ``"direct"``.
+    status : str
+        The solver's last status (``"optimal"``), or ``"exact"`` for a shortcut.
+    reduced_shape : tuple of int
+        ``(rows, columns)`` left after the reduction.
+    n_solves : int
+        Number of LPs solved.
+    solve_time : float
+        Seconds spent inside the solver (as reported by cvxpy).
+    exact_lower, exact_upper : Fraction or None
+        With ``exact=True``: the same bounds in rational arithmetic, from ``mu`` and ``q``
+        rounded to non-negative rationals and normalised exactly.
+    """
+
+    value: float
+    lower: float
+    upper: float
+    mu: np.ndarray
+    q: np.ndarray
+    method: str
+    status: str
+    reduced_shape: tuple
+    n_solves: int
+    solve_time: float
+    exact_lower: Fraction | None = None
+    exact_upper: Fraction | None = None
+
+    @property
+    def gap(self):
+        """``upper - lower``, the width of the certificate."""
+        return self.upper - self.lower
+
+
+@dataclass(frozen=True)
+class CoherenceResult:
+    """The coherence of a hypothesis space with its certificate (``../shared/theory.md``, Section 1).
+
+    Attributes
+    ----------
+    c_star : float
+        ``c* = max_a c_a``.
+    per_action : ndarray of float64, shape (A,)
+        ``c_a``.
+    lower, upper : ndarray of float64, shape (A,)
+        Certified bounds ``min_i (q_a^T M_a)_i <= c_a <= max_h (M_a mu_a)_h``; so
+        ``max(lower) <= c* <= max(upper)``.
+    mu : ndarray of float64, shape (A, N)
+        ``mu[a]``, the minimising distribution over cells.
+    q : ndarray of float64, shape (A, K)
+        ``q[a]``, the maximising distribution over hypotheses.
+    gap : float
+        ``max_a (upper[a] - lower[a])``.
+    games : tuple of GameSolution
+        The solution of each action's game (method, status, reduced size, solver time,
+        exact bounds).
+    wall_time : float
+        Seconds for the whole computation.
+    """
+
+    c_star: float
+    per_action: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    mu: np.ndarray
+    q: np.ndarray
+    gap: float
+    games: tuple
+    wall_time: float
+
+    @property
+    def c_star_bounds(self):
+        """``(max_a lower[a], max_a upper[a])``, certified bounds on c*."""
+        return float(self.lower.max()), float(self.upper.max())
+
+    @property
+    def reduced_shapes(self):
+        """``(A, 2)`` int array: the rows and columns of each action's reduced game."""
+        return np.array([g.reduced_shape for g in self.games], dtype=np.int64)
+
+
+# ---------------------------------------------------------------------------------------
+# Public functions
+
+
+def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle",
+              batch=25, max_rounds=10_000, solver_options=None):
+    """The coherence ``c* = max_a c_a`` of ``(X, H)``, each ``c_a`` a certified game value.
+
+    Parameters
+    ----------
+    hs : HypothesisSpace
+        K hypotheses, N cells, A actions.
+    solver : str, default "CLARABEL"
+        Any LP-capable solver installed for cvxpy (``cvxpy.installed_solvers()``).
+    gap_tol : float, default 1e-7
+        Largest accepted certificate width ``upper - lower`` for every action.
+    exact : bool, default False
+        Also verify the certificate in rational arithmetic (``fractions.Fraction``).
+    reduce : bool, default True
+        Remove duplicate and dominated rows and columns before solving.
+    method : {"oracle", "direct"}, default "oracle"
+        Double oracle (row and column generation) or one LP on the (reduced) game.
+    batch : int, default 25
+        Rows and columns added per round of the double oracle.
+    max_rounds : int, default 10000
+        Limit on the rounds of the double oracle.
+    solver_options : dict, optional
+        Passed to ``cvxpy.Problem.solve`` (e.g. Clarabel's ``max_iter``, ``tol_gap_abs``).
+
+    Returns
+    -------
+    CoherenceResult
+
+    Raises
+    ------
+    InvalidInputError
+        If an argument is malformed or ``solver`` is not installed.
+    SolverError
+        If the solver returns a status other than ``OPTIMAL``, or a certificate is wider
+        than ``gap_tol``.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains.chain import chain_world
+    >>> res = coherence(chain_world(6, true_boundary=3).hypotheses)
+    >>> float(res.c_star), res.games[0].method
+    (-1.0, 'column of -1')
+    """
+    owner = "coherence"
+    _check_space(hs, owner)
+    options = _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options)
+    start = time.perf_counter()
+    games = tuple(_solve(hs.signs[:, :, a], **options) for a in range(hs.n_actions))
+    lower = np.array([g.lower for g in games])
+    upper = np.array([g.upper for g in games])
+    per_action = np.array([g.value for g in games])
+    return CoherenceResult(c_star=float(per_action.max()), per_action=per_action, lower=lower, upper=upper,
+                           mu=np.stack([g.mu for g in games]), q=np.stack([g.q for g in games]),
+                           gap=float((upper - lower).max()), games=games, wall_time=time.perf_counter() - start)
+
+
+def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=25,
+                    max_rounds=10_000, solver_options=None):
+    """Nowak's (2011) coherence ``min_mu max_h |sum_i h([x]_i) mu(X_i)|``, for two actions.
+
+    Nowak's hypotheses are binary, ``h : X -> {-1, +1}``. A space with two actions and
+    one optimal action per cell (Assumption 1) is binary: ``h([x]_i, 1) = -h([x]_i, 0)``,
+    and we read ``h(x) := h(x, 1)``. The absolute value makes the maximiser choose among
+    the rows of ``M_1`` and of ``-M_1 = M_0``, so the value is that of the game with the
+    stacked matrix ``[M_1; M_0]`` (2K rows), solved and certified as in :func:`coherence`.
+    It is at least ``c* = max(c_0, c_1)`` (claim 11), because the maximiser may then
+    choose the action after seeing ``mu``.
+
+    Parameters
+    ----------
+    hs : HypothesisSpace
+        With exactly two actions and Assumption 1.
+    solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options
+        As in :func:`coherence`.
+
+    Returns
+    -------
+    GameSolution
+        ``q`` has length 2K: ``q[:K]`` weighs ``+h`` (rows of ``M_1``), ``q[K:]`` weighs
+        ``-h`` (rows of ``M_0``).
+
+    Raises
+    ------
+    InvalidInputError
+        If ``hs`` does not have two actions.
+    AssumptionViolationError
+        If some hypothesis has both actions optimal in some cell (no binary reading).
+    """
+    owner = "nowak_coherence"
+    _check_space(hs, owner)
+    if hs.n_actions != 2:
+        fail("hs", owner, "have exactly two actions (Nowak's binary hypotheses)", f"{hs.n_actions} actions")
+    options = _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options)
+    if not hs.satisfies_assumption1():
+        raise AssumptionViolationError(
+            f"The 'hs' parameter of {owner} must satisfy Assumption 1 (one optimal action per hypothesis and "
+            f"cell), so that h(x, 0) = -h(x, 1) defines a binary hypothesis; got a space with ties instead.")
+    return _solve(np.concatenate([hs.signs[:, :, 1], hs.signs[:, :, 0]]), **options)
+
+
+def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=25,
+               max_rounds=10_000, solver_options=None):
+    """Solve and certify the zero-sum game with the +-1 payoff matrix ``payoff`` (R, C).
+
+    The row player maximises, the column player minimises. See :func:`coherence` for
+    the parameters and the method; this is its per-action step.
+
+    Returns
+    -------
+    GameSolution
+
+    Raises
+    ------
+    InvalidInputError
+        If ``payoff`` is not a non-empty 2-D array of +-1.
+    SolverError
+        As in :func:`coherence`.
+    """
+    G = _check_payoff(payoff, "solve_game")
+    options = _check_options("solve_game", solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options)
+    return _solve(G, **options)
+
+
+def _solve(G, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options):
+    R, C = G.shape
+    shortcut = _shortcut(G)
+    if shortcut is not None:
+        mu, q, name = shortcut
+        return _certify(G, mu, q, name, "exact", (R, C), 0, 0.0, gap_tol, exact)
+    rows, cols = reduce_game(G) if reduce else (np.arange(R), np.arange(C))
+    sub = G[np.ix_(rows, cols)]
+    lp = _LP(solver, solver_options or {})
+    if method == "direct":
+        mu_s, q_s = lp.solve(sub)
+    else:
+        mu_s, q_s = _double_oracle(sub, lp, batch, max_rounds, gap_tol)
+    mu = np.zeros(C)
+    mu[cols] = mu_s
+    q = np.zeros(R)
+    q[rows] = q_s
+    return _certify(G, mu, q, method, lp.status, (rows.size, cols.size), lp.n_solves, lp.solve_time, gap_tol, exact)
+
+
+def reduce_game(payoff):
+    """Rows and columns that survive the removal of duplicates and dominated strategies.
+
+    Parameters
+    ----------
+    payoff : array_like of +-1, shape (R, C)
+        The row player maximises, the column player minimises.
+
+    Returns
+    -------
+    rows, cols : ndarray of int64
+        Increasing indices. Repeatedly: a column is dropped when another kept column is
+        entrywise ``<=`` it (an identical one keeps its first copy), a row when another
+        kept row is entrywise ``>=`` it. The value of the game on ``payoff[rows][:, cols]``
+        equals the value on ``payoff``, and optimal strategies of the reduced game,
+        padded with zeros, are optimal for the whole game.
+    """
+    G = _check_payoff(payoff, "reduce_game")
+    rows, cols = np.arange(G.shape[0]), np.arange(G.shape[1])
+    while True:
+        sub = G[np.ix_(rows, cols)]
+        keep_cols = _undominated_columns(sub)
+        keep_rows = _undominated_columns(-sub[:, keep_cols].T)
+        if keep_cols.all() and keep_rows.all():
+            return rows, cols
+        rows, cols = rows[keep_rows], cols[keep_cols]
+
+
+# ---------------------------------------------------------------------------------------
+# Validation
+
+
+def _check_space(hs, owner):
+    if not isinstance(hs, HypothesisSpace):
+        fail("hs", owner, "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
+
+
+def _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options):
+    if not isinstance(solver, str) or solver.upper() not in cp.installed_solvers():
+        fail("solver", owner, f"be one of the installed cvxpy solvers {cp.installed_solvers()}", repr(solver))
+    gap_tol = check_scalar(gap_tol, "gap_tol", owner, low=0, low_inclusive=False)
+    for name, flag in (("exact", exact), ("reduce", reduce)):
+        if not isinstance(flag, (bool, np.bool_)):
+            fail(name, owner, "be a bool", repr(flag))
+    if method not in _METHODS:
+        fail("method", owner, f"be one of {', '.join(map(repr, _METHODS))}", repr(method))
+    batch = check_scalar(batch, "batch", owner, kind=numbers.Integral, low=1)
+    max_rounds = check_scalar(max_rounds, "max_rounds", owner, kind=numbers.Integral, low=1)
+    if solver_options is not None and not isinstance(solver_options, dict):
+        fail("solver_options", owner, "be a dict or None", f"an object of type {type(solver_options).__name__}")
+    return dict(solver=solver.upper(), gap_tol=gap_tol, exact=bool(exact), reduce=bool(reduce), method=method,
+                batch=batch, max_rounds=max_rounds, solver_options=solver_options)
+
+
+def _check_payoff(payoff, owner):
+    G = np.asarray(payoff)
+    if G.ndim != 2 or min(G.shape) == 0:
+        fail("payoff", owner, "be a non-empty 2-D array", f"shape {G.shape}")
+    ok = (G == 1) | (G == -1)
+    if not ok.all():
+        bad = tuple(int(i) for i in np.argwhere(~ok)[0])
+        fail("payoff", owner, "contain only -1 and +1", f"{G[bad].item()!r} at index {bad}")
+    return G.astype(np.int8)
+
+
+# ---------------------------------------------------------------------------------------
+# Exact shortcuts and the certificate
+
+
+def _shortcut(G):
+    """``(mu, q, name)`` when the game has a pure saddle point (value +1 or -1), else None."""
+    R, C = G.shape
+    full_row = np.flatnonzero((G == 1).all(axis=1))
+    empty_col = np.flatnonzero((G == -1).all(axis=0))
+    if full_row.size:
+        return _unit(C, 0), _unit(R, full_row[0]), "row of +1"
+    if empty_col.size:
+        return _unit(C, empty_col[0]), _unit(R, 0), "column of -1"
+    return None
+
+
+def _unit(n, i):
+    e = np.zeros(n)
+    e[i] = 1.0
+    return e
+
+
+def _as_distribution(p):
+    p = np.clip(p, 0.0, None)
+    return p / p.sum()
+
+
+def _certify(G, mu, q, method, status, reduced_shape, n_solves, solve_time, gap_tol, exact):
+    mu, q = _as_distribution(mu), _as_distribution(q)
+    row_pay = G @ mu
+    col_pay = q @ G
+    upper, lower = float(row_pay.max()), float(col_pay.min())
+    exact_lower = exact_upper = None
+    if exact:
+        exact_upper = _exact_extreme(G, mu, row_pay, upper, rows=True)
+        exact_lower = _exact_extreme(G, q, col_pay, lower, rows=False)
+        if exact_lower > exact_upper:
+            raise SolverError(f"The exact certificate is inconsistent: lower bound {exact_lower} exceeds upper "
+                              f"bound {exact_upper}; this contradicts weak duality and indicates a bug.")
+        width = exact_upper - exact_lower
+    else:
+        width = upper - lower
+    if width > gap_tol:
+        raise SolverError(f"The certificate of the {G.shape[0]} x {G.shape[1]} game is too wide: "
+                          f"{lower!r} <= value <= {upper!r}, a gap of {float(width):.3g} > gap_tol={gap_tol:g} "
+                          f"(method {method!r}, status {status!r}); loosen gap_tol or tighten the solver's "
+                          f"tolerances through solver_options.")
+    value = 0.5 * (lower + upper)
+    return GameSolution(value=value, lower=lower, upper=upper, mu=mu, q=q, method=method, status=status,
+                        reduced_shape=tuple(int(s) for s in reduced_shape), n_solves=n_solves,
+                        solve_time=float(solve_time), exact_lower=exact_lower, exact_upper=exact_upper)
+
+
+def _exact_extreme(G, p, pay, extreme, rows):
+    """The exact max over rows of ``G p`` (``rows``) or min over columns of ``p^T G``.
+
+    ``p`` is read as the rationals ``p_j / sum p`` (floats are exact dyadic rationals).
+    Only the rows (columns) whose float payoff lies within ``_EXACT_MARGIN`` of the float
+    extreme can be extreme, so only they are re-evaluated exactly.
+    """
+    support = np.flatnonzero(p > 0)
+    ratios = [float(x).as_integer_ratio() for x in p[support]]
+    denom = max(d for _, d in ratios)
+    weights = np.array([n * (denom // d) for n, d in ratios], dtype=object)
+    total = int(weights.sum())
+    if rows:
+        candidates = np.flatnonzero(pay >= extreme - _EXACT_MARGIN)
+        block = G[np.ix_(candidates, support)].astype(object)
+        values = block.dot(weights)
+        return Fraction(int(max(values)), total)
+    candidates = np.flatnonzero(pay <= extreme + _EXACT_MARGIN)
+    block = G[np.ix_(support, candidates)].astype(object)
+    values = weights.dot(block)
+    return Fraction(int(min(values)), total)
+
+
+# ---------------------------------------------------------------------------------------
+# The LP and the double oracle
+
+
+class _LP:
+    """Builds and solves restricted games in cvxpy, keeping count of solves and solver time."""
+
+    def __init__(self, solver, solver_options):
+        self.solver = solver
+        self.solver_options = solver_options
+        self.n_solves = 0
+        self.solve_time = 0.0
+        self.status = None
+
+    def solve(self, G):
+        """Optimal ``(mu, q)`` of the game ``G`` (R, C): ``min t s.t. G mu <= t, 1^T mu = 1, mu >= 0``.
+
+        First in the sparse form (each row by its fewer +1 or -1 entries); if the solver
+        does not reach ``OPTIMAL`` there (degenerate games can stall an interior point
+        method just short of its tolerances), once more in the dense +-1 form.
+        """
+        for sparse in (True, False):
+            problem, mu, value_rows = self._problem(G, sparse)
+            try:
+                with warnings.catch_warnings():
+                    # cvxpy warns when a solution "may be inaccurate"; the status is judged below.
+                    warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+                    problem.solve(solver=self.solver, **self.solver_options)
+            except cp.error.SolverError as err:
+                raise SolverError(f"The solver {self.solver} failed on a {G.shape[0]} x {G.shape[1]} game: "
+                                  f"{err}") from err
+            except (TypeError, ValueError, AttributeError) as err:
+                raise InvalidInputError(f"The 'solver_options' parameter of coherence must hold options that "
+                                        f"{self.solver} accepts; got {self.solver_options!r} instead ({err}).") from err
+            self.n_solves += 1
+            self.solve_time += problem.solver_stats.solve_time or 0.0
+            self.status = problem.status
+            if problem.status == cp.OPTIMAL:
+                return _as_distribution(mu.value), _as_distribution(value_rows.dual_value)
+        raise SolverError(f"The solver {self.solver} returned status {problem.status!r} (only {cp.OPTIMAL!r} is "
+                          f"accepted) on a {G.shape[0]} x {G.shape[1]} game, in both the sparse and the dense "
+                          f"form; raise its iteration limit or loosen its tolerances through solver_options.")
+
+    @staticmethod
+    def _problem(G, sparse):
+        R, C = G.shape
+        mu = cp.Variable(C, nonneg=True)
+        t = cp.Variable()
+        if sparse:
+            plus = G > 0
+            use_plus = plus.sum(axis=1) <= C / 2
+            # Row h reads 2 P_h mu - 1 (few +1 entries) or 1 - 2 (1 - P)_h mu (few -1 entries).
+            coeff = sp.csr_matrix(np.where(use_plus[:, None], 2.0 * plus, -2.0 * ~plus))
+            value_rows = coeff @ mu + np.where(use_plus, -1.0, 1.0) <= t
+        else:
+            value_rows = G.astype(np.float64) @ mu <= t
+        return cp.Problem(cp.Minimize(t), [value_rows, cp.sum(mu) == 1]), mu, value_rows
+
+
+def _double_oracle(G, lp, batch, max_rounds, gap_tol):
+    """Row and column generation: grow a restricted game until its solution certifies the whole game."""
+    R, C = G.shape
+    Gf = G.astype(np.float64)
+    in_rows = np.zeros(R, dtype=bool)
+    in_cols = np.zeros(C, dtype=bool)
+    # Start from the row with the largest sum and its best-responding columns.
+    in_rows[np.argmax(Gf.sum(axis=1))] = True
+    in_cols[np.argsort(Gf[in_rows].ravel(), kind="stable")[:batch]] = True
+    margin = gap_tol / 4
+    for _ in range(max_rounds):
+        rows, cols = np.flatnonzero(in_rows), np.flatnonzero(in_cols)
+        mu_s, q_s = lp.solve(G[np.ix_(rows, cols)])
+        mu = np.zeros(C)
+        mu[cols] = mu_s
+        q = np.zeros(R)
+        q[rows] = q_s
+        row_pay, col_pay = Gf @ mu, q @ Gf
+        upper, lower = row_pay.max(), col_pay.min()
+        if upper - lower <= gap_tol / 2:
+            return mu, q
+        value = row_pay[rows].max()
+        new_rows = _best(-row_pay, ~in_rows & (row_pay > value + margin), batch)
+        new_cols = _best(col_pay, ~in_cols & (col_pay < col_pay[cols].min() - margin), batch)
+        if new_rows.size == 0 and new_cols.size == 0:
+            return mu, q  # nothing left to add; _certify judges the gap
+        in_rows[new_rows] = True
+        in_cols[new_cols] = True
+    raise SolverError(f"The double oracle did not close the certificate in max_rounds={max_rounds} rounds on a "
+                      f"{R} x {C} game; raise max_rounds or batch.")
+
+
+def _best(score, allowed, n):
+    """Up to ``n`` allowed indices with the smallest ``score``."""
+    idx = np.flatnonzero(allowed)
+    if idx.size > n:
+        idx = idx[np.argpartition(score[idx], n - 1)[:n]]
+    return idx
+
+
+# ---------------------------------------------------------------------------------------
+# Domination
+
+
+def _undominated_columns(G):
+    """Boolean mask of the columns of ``G`` (R, C) that no other column is entrywise ``<=`` to.
+
+    Identical columns keep their first copy. Column ``j <= i`` entrywise iff ``G[e, j] = -1``
+    wherever ``G[e, i] = -1``, i.e. ``j`` lies in the intersection over those rows ``e``
+    of ``Z_e = {j : G[e, j] = -1}`` (which always holds ``i``); the intersection is
+    computed on bitsets and stops as soon as it holds ``i`` alone.
+    """
+    first, _ = _rows_first_appearance(G.T < 0)
+    keep = np.zeros(G.shape[1], dtype=bool)
+    keep[first] = True
+    minus = G[:, first] < 0  # (R, C') once duplicates are merged
+    dominated = _dominated_kernel(_pack(minus), np.ascontiguousarray(minus.T))
+    keep[first[dominated]] = False
+    return keep
+
+
+def _pack(B):
+    """Pack a boolean (R, C) array into (R, ceil(C / 64)) uint64 bitsets along the columns."""
+    R, C = B.shape
+    W = max(1, -(-C // 64))
+    packed = np.packbits(B, axis=1, bitorder="little")
+    padded = np.zeros((R, 8 * W), dtype=np.uint8)
+    padded[:, :packed.shape[1]] = packed
+    return padded.view("<u8").astype(np.uint64).reshape(R, W)
+
+
+@nb.njit(cache=True)
+def _dominated_kernel(zero_sets, minus_t):
+    """For each column ``i``: whether the intersection of ``Z_e`` over its -1 rows holds more than ``i``.
+
+    ``zero_sets`` (R, W) holds the bitsets ``Z_e``, ``minus_t`` (C, R) the -1 pattern of
+    each column. Only the words still non-zero are intersected, so the cost falls as the
+    intersection empties out.
+    """
+    W = zero_sets.shape[1]
+    n_cols, R = minus_t.shape
+    out = np.zeros(n_cols, dtype=np.bool_)
+    acc = np.empty(W, dtype=np.uint64)
+    active = np.empty(W, dtype=np.int64)
+    for i in range(n_cols):
+        n_active = 0
+        for w in range(W):
+            bits = min(64, n_cols - 64 * w)
+            acc[w] = ~np.uint64(0) if bits == 64 else (np.uint64(1) << np.uint64(bits)) - np.uint64(1)
+            active[n_active] = w
+            n_active += 1
+        for e in range(R):
+            if not minus_t[i, e]:
+                continue
+            kept = 0
+            for t in range(n_active):
+                w = active[t]
+                acc[w] &= zero_sets[e, w]
+                if acc[w]:
+                    active[kept] = w
+                    kept += 1
+            n_active = kept
+            if n_active == 1 and not (acc[active[0]] & (acc[active[0]] - np.uint64(1))):
+                break
+        out[i] = n_active > 1 or (acc[active[0]] & (acc[active[0]] - np.uint64(1))) != 0
+    return out

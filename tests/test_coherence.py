@@ -1,0 +1,218 @@
+"""Tests of the coherence LP, its reduction and its certificate (theory.md Section 1, claims 9 and 11)."""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.optimize import linprog
+
+from gbs_theory.coherence import coherence, nowak_coherence, reduce_game, solve_game
+from gbs_theory.domains.chain import chain_world
+from gbs_theory.errors import AssumptionViolationError, InvalidInputError, SolverError
+from gbs_theory.hypotheses import HypothesisSpace
+from gbs_theory.neighborhood import is_k_neighborly
+
+from .strategies import hypothesis_spaces
+
+GAP_TOL = 1e-7
+
+small_spaces = hypothesis_spaces(max_hypotheses=7, max_states=9, max_actions=3)
+payoffs = st.tuples(st.integers(1, 9), st.integers(1, 9), st.integers(0, 2**32 - 1)).map(
+    lambda t: np.where(np.random.default_rng(t[2]).random((t[0], t[1])) < np.random.default_rng(t[2] + 1).random(),
+                       1, -1))
+
+
+def reference_value(G):
+    """The game value from an independent LP solver (HiGHS through scipy), on the unreduced game."""
+    R, C = G.shape
+    cost = np.r_[np.zeros(C), 1.0]
+    res = linprog(cost, A_ub=np.hstack([G, -np.ones((R, 1))]), b_ub=np.zeros(R), A_eq=np.r_[np.ones(C), 0.0][None],
+                  b_eq=[1.0], bounds=[(0, None)] * C + [(None, None)], method="highs")
+    assert res.status == 0
+    return res.fun
+
+
+def space_from_game(G):
+    """Two actions with Assumption 1: M_0 = G, M_1 = -G (rows are hypotheses, columns cells)."""
+    sets = np.stack([G > 0, G < 0], axis=2)
+    return HypothesisSpace.from_optimal_sets(sets)
+
+
+@given(small_spaces)
+def test_certificate_brackets_every_c_a(hs):
+    res = coherence(hs)
+    assert -1.0 <= res.c_star <= 1.0
+    assert res.per_action.shape == res.lower.shape == res.upper.shape == (hs.n_actions,)
+    assert (res.lower <= res.per_action).all() and (res.per_action <= res.upper).all()
+    assert res.gap <= GAP_TOL and ((res.upper - res.lower) <= GAP_TOL).all()
+    assert res.c_star == res.per_action.max()
+    # The certificate is recomputed here from mu and q, on the whole matrices.
+    for a in range(hs.n_actions):
+        M = hs.signs[:, :, a].astype(float)
+        np.testing.assert_allclose(res.mu[a].sum(), 1.0)
+        np.testing.assert_allclose(res.q[a].sum(), 1.0)
+        assert (res.mu[a] >= 0).all() and (res.q[a] >= 0).all()
+        assert (res.q[a] @ M).min() == pytest.approx(res.lower[a], abs=1e-12)
+        assert (M @ res.mu[a]).max() == pytest.approx(res.upper[a], abs=1e-12)
+
+
+@given(small_spaces)
+def test_c_a_is_one_exactly_when_a_hypothesis_has_a_everywhere(hs):
+    res = coherence(hs)
+    for a in range(hs.n_actions):
+        everywhere = bool((hs.signs[:, :, a] == 1).all(axis=1).any())
+        if everywhere:
+            assert res.per_action[a] == 1.0 and res.lower[a] == 1.0
+        else:
+            # Uniform mu gives every row at most 1 - 2/N, so c_a is bounded away from 1.
+            assert res.upper[a] <= 1.0 - 2.0 / hs.n_cells + 1e-9
+
+
+@given(payoffs, st.sampled_from(["oracle", "direct"]), st.booleans(), st.integers(1, 4))
+def test_game_value_matches_an_independent_solver(G, method, reduce, batch):
+    sol = solve_game(G, method=method, reduce=reduce, batch=batch)
+    assert sol.lower <= sol.value <= sol.upper and sol.gap <= GAP_TOL
+    assert sol.value == pytest.approx(reference_value(G), abs=1e-6)
+
+
+@given(payoffs)
+def test_reduced_game_equals_unreduced(G):
+    rows, cols = reduce_game(G)
+    assert rows.size >= 1 and cols.size >= 1
+    full = solve_game(G, reduce=False, method="direct")
+    reduced = solve_game(G[np.ix_(rows, cols)], reduce=False, method="direct")
+    assert reduced.value == pytest.approx(full.value, abs=1e-6)
+    # No kept column dominates another kept one, no kept row is dominated by another.
+    sub = G[np.ix_(rows, cols)]
+    for i in range(cols.size):
+        for j in range(cols.size):
+            if i != j:
+                assert not (sub[:, j] <= sub[:, i]).all()
+    for h in range(rows.size):
+        for g in range(rows.size):
+            if h != g:
+                assert not (sub[h] <= sub[g]).all()
+
+
+@given(payoffs)
+def test_exact_certificate(G):
+    sol = solve_game(G, exact=True)
+    assert isinstance(sol.exact_lower, Fraction) and isinstance(sol.exact_upper, Fraction)
+    assert sol.exact_lower <= sol.exact_upper
+    assert sol.exact_upper - sol.exact_lower <= GAP_TOL
+    assert float(sol.exact_lower) == pytest.approx(sol.lower, abs=1e-12)
+    assert float(sol.exact_upper) == pytest.approx(sol.upper, abs=1e-12)
+
+
+@given(hypothesis_spaces(max_hypotheses=8, max_states=8, max_actions=3))
+def test_one_neighborly_with_c_star_below_one_bounds_the_size_of_h(hs):
+    # Claim 9: a spanning tree of the 1-neighbour graph has N - 1 edges, each charged to
+    # one hypothesis, and c* < 1 forces every hypothesis to change somewhere.
+    if is_k_neighborly(hs, 1) and coherence(hs).upper.max() < 1.0:
+        assert hs.n_hypotheses <= hs.n_cells - 1
+
+
+def test_chain_world():
+    # Action "right" is optimal for no threshold in the last state, "left" in the first:
+    # each action has a column of -1, so c_0 = c_1 = -1 exactly.
+    res = coherence(chain_world(12, true_boundary=5).hypotheses, exact=True)
+    assert res.c_star == -1.0
+    np.testing.assert_array_equal(res.per_action, [-1.0, -1.0])
+    assert [g.method for g in res.games] == ["column of -1", "column of -1"]
+    assert [g.exact_upper for g in res.games] == [Fraction(-1), Fraction(-1)]
+
+
+def test_cyclic_game_has_value_one_third():
+    # Each hypothesis has action 0 optimal in two of three cells, cyclically: uniform mu
+    # gives every row 1/3, uniform q every column 1/3, so c_0 = 1/3; M_1 = -M_0 gives
+    # c_1 = -1/3.
+    G = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
+    res = coherence(space_from_game(G), exact=True)
+    np.testing.assert_allclose(res.per_action, [1 / 3, -1 / 3], atol=1e-8)
+    assert res.c_star == pytest.approx(1 / 3, abs=1e-8)
+    np.testing.assert_allclose(res.mu[0], [1 / 3] * 3, atol=1e-6)
+    np.testing.assert_allclose(res.q[0], [1 / 3] * 3, atol=1e-6)
+    assert res.games[0].exact_lower <= Fraction(1, 3) <= res.games[0].exact_upper
+    assert nowak_coherence(space_from_game(G)).value == pytest.approx(1 / 3, abs=1e-8)
+
+
+def test_matching_pennies():
+    G = np.array([[1, -1], [-1, 1]])
+    res = coherence(space_from_game(G))
+    np.testing.assert_allclose(res.per_action, [0.0, 0.0], atol=1e-8)
+    np.testing.assert_allclose(res.mu, 0.5, atol=1e-6)
+
+
+def test_nowak_exceeds_c_star_strictly():
+    # One hypothesis, two cells, action 0 in cell 0 and action 1 in cell 1. Each c_a = -1
+    # (a cell where a is never optimal), but |mu_1 - mu_0| is 0 only at the uniform mu.
+    hs = HypothesisSpace.from_optimal_sets(np.array([[[True, False], [False, True]]]))
+    assert coherence(hs).c_star == -1.0
+    nowak = nowak_coherence(hs, exact=True)
+    assert nowak.value == pytest.approx(0.0, abs=1e-8)
+    assert nowak.q.shape == (2,)
+    np.testing.assert_allclose(nowak.mu, [0.5, 0.5], atol=1e-6)
+
+
+@given(hypothesis_spaces(max_hypotheses=6, max_states=8, max_actions=2, assumption1=True))
+def test_nowak_is_at_least_c_star(hs):
+    # Claim 11.
+    assert nowak_coherence(hs).upper >= coherence(hs).lower.max() - 1e-9
+
+
+def test_solver_status_other_than_optimal_raises():
+    G = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
+    with pytest.raises(SolverError, match="returned status 'user_limit'"):
+        solve_game(G, solver_options={"max_iter": 1})
+
+
+def test_certificate_wider_than_tolerance_raises():
+    G = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
+    with pytest.raises(SolverError, match="certificate of the 3 x 3 game is too wide"):
+        solve_game(G, gap_tol=1e-300)
+
+
+def test_other_solver():
+    G = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
+    assert solve_game(G, solver="HIGHS").value == pytest.approx(1 / 3, abs=1e-8)
+
+
+CHAIN = chain_world(5, true_boundary=2).hypotheses
+TIES = HypothesisSpace.from_optimal_sets(np.array([[[True, True], [False, True]]]))
+THREE = HypothesisSpace.from_optimal_sets(np.array([[[True, False, False], [False, True, False]]]))
+
+BAD_CALLS = [
+    pytest.param(lambda: coherence([1, 2]), InvalidInputError, "The 'hs' parameter of coherence must be a "
+                 "HypothesisSpace; got an object of type list instead.", id="hs-type"),
+    pytest.param(lambda: coherence(CHAIN, solver="NOPE"), InvalidInputError, "The 'solver' parameter of coherence "
+                 "must be one of the installed cvxpy solvers", id="solver"),
+    pytest.param(lambda: coherence(CHAIN, gap_tol=0.0), InvalidInputError, "The 'gap_tol' parameter of coherence "
+                 "must satisfy 0 < gap_tol; got 0.0 instead.", id="gap-tol"),
+    pytest.param(lambda: coherence(CHAIN, exact=1), InvalidInputError, "The 'exact' parameter of coherence must be "
+                 "a bool; got 1 instead.", id="exact"),
+    pytest.param(lambda: coherence(CHAIN, method="simplex"), InvalidInputError, "The 'method' parameter of "
+                 "coherence must be one of 'oracle', 'direct'; got 'simplex' instead.", id="method"),
+    pytest.param(lambda: coherence(CHAIN, batch=0), InvalidInputError, "The 'batch' parameter of coherence must "
+                 "satisfy 1 <= batch; got 0 instead.", id="batch"),
+    pytest.param(lambda: coherence(CHAIN, solver_options=[1]), InvalidInputError, "The 'solver_options' parameter "
+                 "of coherence must be a dict or None; got an object of type list instead.", id="solver-options"),
+    pytest.param(lambda: nowak_coherence(THREE), InvalidInputError, "The 'hs' parameter of nowak_coherence must "
+                 "have exactly two actions (Nowak's binary hypotheses); got 3 actions instead.", id="nowak-actions"),
+    pytest.param(lambda: nowak_coherence(TIES), AssumptionViolationError, "The 'hs' parameter of nowak_coherence "
+                 "must satisfy Assumption 1", id="nowak-ties"),
+    pytest.param(lambda: solve_game(np.array([[1, 0]])), InvalidInputError, "The 'payoff' parameter of solve_game "
+                 "must contain only -1 and +1; got 0 at index (0, 1) instead.", id="payoff-values"),
+    pytest.param(lambda: solve_game(np.ones(3)), InvalidInputError, "The 'payoff' parameter of solve_game must be "
+                 "a non-empty 2-D array; got shape (3,) instead.", id="payoff-shape"),
+    pytest.param(lambda: reduce_game(np.ones((0, 2))), InvalidInputError, "The 'payoff' parameter of reduce_game "
+                 "must be a non-empty 2-D array; got shape (0, 2) instead.", id="reduce-shape"),
+]
+
+
+@pytest.mark.parametrize("call, error, message", BAD_CALLS)
+def test_bad_inputs(call, error, message):
+    with pytest.raises(error) as info:
+        call()
+    assert str(info.value).startswith(message)
