@@ -5,6 +5,7 @@ import sys
 
 from . import __version__
 from .domains import DOMAINS, get_domain
+from .report.paper_figures import PAPER_FIGURES
 
 __all__ = ["main"]
 
@@ -48,6 +49,16 @@ def _report(args):
     return 0
 
 
+def _figures(args):
+    from .report import build_figures
+
+    result = build_figures(args.out, n_trials=args.trials, n_problems=args.mdps, n_steps=args.steps, seed=args.seed,
+                           use_cache=not args.no_cache, only=args.only, command="gbs-theory " + " ".join(args.argv))
+    print(f"wrote {result.html} and {result.markdown}")
+    print(result.summary)
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="gbs-theory", description=__doc__)
     parser.add_argument("--version", action="version", version=f"gbs-theory {__version__}")
@@ -67,6 +78,18 @@ def build_parser():
                         help="the learner's betahat (default: 0.25 for the chain world, else the domain's own)")
     report.add_argument("--no-cache", action="store_true", help="recompute every stage instead of reading the cache")
     report.set_defaults(func=_report)
+
+    figures = sub.add_parser("figures", help="regenerate the paper's Figures 1-4, 8, 10 and 11")
+    figures.add_argument("--out", default="figures", help="output folder (default: ./figures)")
+    figures.add_argument("--trials", type=_positive, default=200, help="Monte-Carlo trials per learner and MDP")
+    figures.add_argument("--mdps", type=_positive, default=10, help="random MDPs per size (the paper: 10)")
+    figures.add_argument("--steps", type=_positive, default=None,
+                         help="cap on the queries per trial (default: each figure's own, 50 or 100)")
+    figures.add_argument("--seed", type=int, default=0)
+    figures.add_argument("--only", choices=[f.number for f in PAPER_FIGURES], nargs="+", default=None,
+                         metavar="FIGURE", help="regenerate only these figures (e.g. 1 3 8)")
+    figures.add_argument("--no-cache", action="store_true", help="recompute every run instead of reading the cache")
+    figures.set_defaults(func=_figures)
 
     return parser
 

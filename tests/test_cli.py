@@ -40,9 +40,20 @@ def test_report_writes_the_default_folder_named_after_the_domain(tmp_path, monke
 
 
 @pytest.mark.parametrize("argv", [["report", "--trials", "0"], ["report", "--steps", "-3"],
-                                  ["report", "--domain", "nowhere"]])
-def test_report_rejects_bad_options(argv, capsys):
+                                  ["report", "--domain", "nowhere"], ["figures", "--trials", "x"],
+                                  ["figures", "--only", "5"]])
+def test_report_and_figures_reject_bad_options(argv, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv)
     assert exc.value.code == 2
     assert "error" in capsys.readouterr().err
+
+
+def test_figures_command_prints_the_main_numbers(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("GBS_THEORY_CACHE", str(tmp_path / "cache"))
+    out = tmp_path / "figs"
+    assert main(["figures", "--only", "10", "--trials", "2", "--steps", "3", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert f"wrote {out / 'figures.html'}" in printed
+    assert "Figure 10: Grid world" in printed and "axis 0 .. 180" in printed
+    assert (out / "figures" / "fig10.png").is_file() and (out / "data" / "fig10.csv").is_file()

@@ -12,7 +12,7 @@ import pytest
 from matplotlib.collections import PathCollection
 
 from gbs_theory.domains.chain import chain_world
-from gbs_theory.report import build_report
+from gbs_theory.report import build_figures, build_report
 from gbs_theory.report.cache import Cache, cache_key
 from gbs_theory.report.document import Figure, Paragraph, Section, Table, fmt, unavailable
 from gbs_theory.report.domain_report import _optional
@@ -227,3 +227,57 @@ def test_written_table_and_figure_round_trip(tmp_path):
     np.testing.assert_array_equal(line.get_ydata(), back["a"])
     with pytest.raises(ValueError, match="unequal lengths"):
         write_table({"a": [1, 2], "b": [1]}, tmp_path / "bad.csv")
+
+
+@pytest.fixture(scope="module")
+def paper(tmp_path_factory):
+    root = tmp_path_factory.mktemp("figures")
+    return build_figures(root / "out", n_trials=3, n_problems=2, n_steps=4, only=["1", "10", "11"],
+                         cache_dir=root / "cache", progress=False)
+
+
+def test_figures_page_has_each_requested_figure_with_the_papers_numbers(paper):
+    assert [s.key for s in paper.sections] == ["figure1", "figure10", "figure11", "metadata"]
+    md = paper.markdown.read_text()
+    assert "| (a) Policy accuracy (10 x 5) | axis 5 .. 10 |" in md
+    assert "| (b) Value loss (10 x 5) | axis 0 .. 12 |" in md
+    assert "The paper says: GBS-IRL slightly outperforms" in md
+    assert "Figure 1: Random MDPs, |X| = 10, |A| = 5" in paper.summary
+    assert sorted(paper.figures) == sorted(p.stem for p in (paper.out / "figures").glob("*.png"))
+    assert {"fig1a", "fig1b", "fig10", "fig11a"} <= set(paper.figures)
+
+
+def test_figure_data_files_hold_the_plotted_curves_of_every_learner(paper):
+    for name, fig in paper.figures.items():
+        table = read_table(paper.out / "data" / f"{name}.csv")
+        lines, _ = _plotted(fig)
+        assert lines and {label for label, _, _ in lines} == set(table) - {"t"}
+        for label, x, y in lines:
+            np.testing.assert_array_equal(x, table["t"])
+            np.testing.assert_array_equal(y, table[label])
+        assert ET.parse(paper.out / "figures" / f"{name}.svg").getroot().tag.endswith("svg")
+        assert (paper.out / "figures" / f"{name}.png").read_bytes()[:8] == PNG_SIGNATURE
+
+
+def test_figure1_pools_the_trials_of_every_mdp(paper):
+    from gbs_theory.domains import random_mdp
+    from gbs_theory.experiment import run_experiment
+    from gbs_theory.strategies import GBS
+    from gbs_theory.summary import summarize
+
+    runs = [run_experiment(random_mdp(10, 5, rng=[0, i]), {"GBS-IRL": GBS(version=1)}, n_trials=3, n_steps=4,
+                           seed=0).records["GBS-IRL"] for i in range(2)]
+    expected = summarize(np.concatenate([r.map_correct for r in runs]), np.concatenate([r.accuracy for r in runs]),
+                         np.concatenate([r.value_loss for r in runs]))
+    table = read_table(paper.out / "data" / "fig1a.csv")
+    np.testing.assert_allclose(table["GBS-IRL"], expected.accuracy)
+    np.testing.assert_allclose(read_table(paper.out / "data" / "fig1b.csv")["GBS-IRL"], expected.value_loss)
+
+
+@pytest.mark.slow
+def test_figure3_times_every_learner_on_every_size(tmp_path):
+    result = build_figures(tmp_path / "out", n_trials=1, n_steps=1, only=["3"], cache_dir=tmp_path / "cache",
+                           progress=False)
+    table = read_table(result.out / "data" / "fig3.csv")
+    np.testing.assert_array_equal(table["dimension"], [50, 100, 250, 500, 500, 1000])
+    assert all((table[name] > 0).all() for name in ("GBS-IRL", "IQBC", "EMG"))

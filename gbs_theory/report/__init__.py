@@ -8,5 +8,6 @@
 """
 
 from .domain_report import ReportResult, build_report
+from .paper_figures import PAPER_FIGURES, FiguresResult, build_figures
 
-__all__ = ["build_report", "ReportResult"]
+__all__ = ["build_report", "ReportResult", "build_figures", "FiguresResult", "PAPER_FIGURES"]
