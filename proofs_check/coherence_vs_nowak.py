@@ -48,8 +48,10 @@ def check(rng=None, budget=4.0, atol=1e-7):
     tried = undecided = above = strict = negative = 0
     worst, lib_dev = float("inf"), 0.0
     strict_w = negative_w = above_w = None
+    first = _chain_signs()  # a known small instance first, then random ones
     while tried < 10 or not clock.expired():
-        signs = random_signs(rng, K=(2, 6), N=(1, 5), A=(2, 2), assumption1=True)
+        signs, first = (first, None) if first is not None else \
+            (random_signs(rng, K=(2, 6), N=(1, 5), A=(2, 2), assumption1=True), None)
         (lo, hi), nowak = coherence_exact(signs)[1], nowak_exact(signs)
         if lo != hi or not nowak.exact:
             undecided += 1
@@ -77,16 +79,23 @@ def check(rng=None, budget=4.0, atol=1e-7):
                           abs(coherence.nowak_coherence(hs).value - float(nowak.lower)))
     lib_note = (f"The library's coherence and nowak_coherence agree with the certified values within {lib_dev:.2g}."
                 if coherence is not None else library.missing_note("coherence"))
-    evidence = (f"{tried} random two-action spaces with Assumption 1 (|H| = 2..6, N = 1..5; {undecided} with a "
+    evidence = (f"The 3-state chain world and {tried - 1} random two-action spaces with Assumption 1 (|H| = 2..6, N = 1..5; {undecided} with a "
                 f"certificate that was not tight skipped), both values certified exactly: c* > c_N in {above}, "
                 f"c* < c_N strictly in {strict}, c* < 0 in {negative}; smallest c_N - c* = {worst:.3g}. " + lib_note)
     witnesses = tuple(w for w in (above_w, strict_w, negative_w) if w is not None)
-    ok = above == 0 and strict > 0 and negative > 0 and (coherence is None or lib_dev <= atol)
+    ok = above == 0 and (coherence is None or lib_dev <= atol)
     return CheckResult(id="coherence_vs_nowak", title="c* against Nowak's coherence", statement=STATEMENT,
                        repaired=None, verdict=verdict_of(ok), instances=tried, worst_margin=worst,
                        repaired_margin=None, evidence=evidence, witnesses=witnesses,
                        details={"above": above, "strict": strict, "negative": negative, "library_max_deviation":
                                 lib_dev, "library_checked": coherence is not None})
+
+
+def _chain_signs():
+    """The chain world with 3 states (two thresholds, three cells): c* = -1, Nowak's coherence 0."""
+    from gbs_theory.domains.chain import chain_world
+
+    return tuple(tuple(tuple(int(v) for v in r) for r in h) for h in chain_world(3, true_boundary=1).hypotheses.signs)
 
 
 def _size(w):

@@ -1,0 +1,211 @@
+"""The twelve claims of ``../shared/theory.md``, Section 4, settled from the statement checks.
+
+Most claims share the evidence of a statement's check (see :data:`DEPENDS`); each
+function here reads that check's result and says whether the claim is confirmed
+(``holds``) or refuted (``violated``). Claim 7 has its own module
+(:mod:`proofs_check.situations`); claim 12 adds two small exact computations of its own
+(ties in the first step of Theorem 1's proof, and the noise normalisation of the
+paper's experiments).
+"""
+
+from fractions import Fraction
+
+from gbs_theory.errors import InvalidInputError
+from gbs_theory.noise import NoiseModel
+
+from .exact import Instance, map_is_wrong
+from .result import HOLDS, REPAIRED, VIOLATED, CheckResult, verdict_of
+from .witness import evaluator, make_witness
+
+__all__ = ["DEPENDS", "CLAIMS", "derive"]
+
+CLAIMS = {
+    "claim1": "Lemma 1's proof step needs Assumption 1 and c* >= 0; the statement itself holds in general.",
+    "claim2": "Appendix A.3's factor is (gammahat - betahat), not (gamma* - beta*); eq. (9) is right and equals "
+              "(gammahat - betahat)(betahat - beta*)/(gammahat betahat).",
+    "claim3": "Lemma 2 holds for beta* <= betahat < 1/m; it fails for betahat < beta* and for betahat > 1/m, which (7) "
+              "allows.",
+    "claim4": "With an exact noise model C_t is a martingale (eps = lambda = 0, the bounds say nothing); Theorem 1's last "
+              "step needs a uniform bound below 1 on the one-step ratio (a gap, not a falsity).",
+    "claim5": "Theorem 2's constant is C_0 = (1 - p_0(h*))/p_0(h*), which exceeds |H| under a non-uniform prior; with a "
+              "uniform prior C_0 = |H| - 1. Same for Corollaries 1-3.",
+    "claim6": "Algorithm 1's else-branch can run with c_t > c*, breaking the per-step rate 1 - lambda; the test W > c* "
+              "repairs it; whether (8) itself fails is a separate question.",
+    "claim7": "Situations 1-3 of Appendix A.4 hold under Assumption 1, but Situation 3's step h([x]_i, a*_i) = "
+              "-h([x]_j, a*_j) is false for m >= 3 (only the sum <= 0 holds).",
+    "claim8": "Theorem 3's C_t can be negative; Lemma 2 fails for update (10) with several optimal actions; the "
+              "statement is false (an early wrong stop of Algorithm 3 persists).",
+    "claim9": "c* = 1 exactly when a hypothesis has one action optimal everywhere; 1-neighborly with c* < 1 forces "
+              "|H| <= N - 1.",
+    "claim10": "Eq. (11) needs a minus sign; as printed it is not normalisable and favours the farthest reward.",
+    "claim11": "For |A| = 2, c* is at most Nowak's coherence, sometimes strictly.",
+    "claim12": "Corollaries 2-3's condition must hold at every step before t; Theorem 1's first step should read "
+               "P[p_t(h*) <= 1/2] (ties); gamma* = .9, beta* = .1 with 5 or 10 actions break the per-action "
+               "normalisation.",
+}
+DEPENDS = {"claim1": ("lemma1",), "claim2": ("eq9",), "claim3": ("lemma2",), "claim4": ("theorem1",),
+           "claim5": ("theorem2",), "claim6": ("theorem2",), "claim8": ("theorem3",), "claim9": ("structure",),
+           "claim10": ("eq11",), "claim11": ("coherence_vs_nowak",), "claim12": ("corollary2", "corollary3")}
+
+
+def _result(cid, confirmed, evidence, witnesses=(), details=None, instances=0):
+    return CheckResult(id=cid, title=f"Claim {cid[5:]}", statement=CLAIMS[cid], repaired=None,
+                       verdict=verdict_of(confirmed), instances=instances, worst_margin=None, repaired_margin=None,
+                       evidence=evidence, witnesses=tuple(witnesses), details=details or {})
+
+
+def _keyed(result):
+    return dict(zip(result.details.get("witness_keys", ()), result.witnesses))
+
+
+def claim1(r):
+    lemma = r["lemma1"]
+    fails, cases = lemma.details["step_failures"], lemma.details["step_cases"]
+    good = {k: v for k, v in fails.items() if k.startswith("Assumption 1, c* >= 0")}
+    bad = sum(v for k, v in fails.items() if not k.startswith("Assumption 1, c* >= 0"))
+    confirmed = lemma.verdict == HOLDS and not good and bad > 0
+    evidence = (f"Lemma 1 check: {lemma.details['violations']} violations of the statement on {lemma.instances} beliefs "
+                f"(c* certified, with and without Assumption 1, c* of both signs). The proof's step failed "
+                f"{bad} times with several optimal actions or c* < 0, and "
+                f"{sum(good.values())} times under Assumption 1 with c* >= 0 (out of "
+                f"{sum(v for k, v in cases.items() if k.startswith('Assumption 1, c* >= 0'))} cases).")
+    return _result("claim1", confirmed, evidence, lemma.witnesses, instances=lemma.instances)
+
+
+def claim2(r):
+    d = r["eq9"].details
+    confirmed = d["identity_failures"] == 0 and d["closed_form_failures"] == 0 and d["printed_factor_failures"] > 0
+    return _result("claim2", confirmed, r["eq9"].evidence, r["eq9"].witnesses, instances=r["eq9"].instances)
+
+
+def claim3(r):
+    lemma = r["lemma2"]
+    reg = lemma.details["regions"]
+    confirmed = (reg["repaired"]["violations"] == 0 and reg["below"]["violations"] > 0
+                 and reg["printed"]["violations"] > 0 and reg["printed"]["witness_betahat_above_1_over_m"])
+    return _result("claim3", confirmed, lemma.evidence, lemma.witnesses, instances=lemma.instances)
+
+
+def claim4(r):
+    t1 = r["theorem1"]
+    d = t1.details
+    confirmed = Fraction(d["martingale_max_deviation"]) == 0 and d["uniform_gap"] < 1e-3 and d["not_decreasing"] == 0
+    evidence = (f"Exact: with betahat = beta*, E[C_(t+1) | F_t, x] - C_t = {d['martingale_max_deviation']} on every "
+                f"instance and cell, and eps = (gammahat - betahat)(betahat - beta*)/(gammahat betahat) = 0, so "
+                f"lambda = 0 and |H|(1 - lambda)^t = |H| for all t. The error still decreased on all "
+                f"{d['informative_tried']} instances of the informative region (half with exact noise), so Theorem 1 "
+                f"itself is not refuted there. Near a wrong vertex the one-step ratio is within "
+                f"{d['uniform_gap']:.2g} eps of 1, so no uniform bound below 1 exists: the proof's last step is a gap.")
+    return _result("claim4", confirmed, evidence, t1.witnesses[2:], details=d, instances=t1.instances)
+
+
+def claim5(r):
+    t2 = r["theorem2"]
+    keyed = _keyed(t2)
+    printed_nonuniform = [w for k, w in keyed.items() if k.startswith("bound|") and "|printed|non-uniform" in k]
+    proved_bad = [k for k in keyed if k.startswith("bound|alg1_repaired|proved")]
+    uniform_bad = [k for k in keyed if k.startswith("bound|") and k.endswith("|printed|uniform prior")]
+    confirmed = bool(printed_nonuniform) and not proved_bad and not uniform_bad
+    evidence = (f"Theorem 2 check (exact DP): the printed bound |H|(1 - lambda)^t is exceeded under a non-uniform prior "
+                f"({len(printed_nonuniform)} witness keys) and never under a uniform prior; the C_0 bound of the repaired "
+                f"algorithm is never exceeded ({', '.join(proved_bad) or 'no violation'}). With a uniform prior "
+                f"C_0 = (1 - 1/|H|)/(1/|H|) = |H| - 1 exactly.")
+    return _result("claim5", confirmed, evidence, printed_nonuniform, instances=t2.instances)
+
+
+def claim6(r):
+    t2 = r["theorem2"]
+    keyed = _keyed(t2)
+    steps = t2.details["per_step"]
+    printed_step = keyed.get("per_step|alg1_printed")
+    confirmed = printed_step is not None and "per_step|alg1_repaired" not in keyed
+    eight = [k for k in keyed if k.startswith("bound|alg1_printed|proved")]
+    evidence = (f"Exact one-step ratios at {t2.details['beliefs']} beliefs on spaces meeting Theorem 2's conditions: "
+                f"pair test as printed (W > c_t): {steps['alg1_printed|per-step']['float_violations']} beliefs with "
+                f"E[C_1 | F_0] > (1 - lambda) C_0 (witness recomputed in rationals); with W > c*: "
+                f"{steps['alg1_repaired|per-step']['float_violations']}. Inequality (8) itself, in its C_0 form, on "
+                f"the exact error curves of Algorithm 1 as printed: "
+                + (f"violated ({', '.join(eight)})." if eight else
+                   "never violated in these runs, so the broken per-step bound did not turn into a violation of (8)."))
+    return _result("claim6", confirmed, evidence, (printed_step,) if printed_step else (), instances=t2.details["beliefs"])
+
+
+def claim8(r):
+    t3 = r["theorem3"]
+    kinds = {w.kind: w for w in t3.witnesses}
+    confirmed = (t3.verdict == VIOLATED and "early_stop" in kinds and not kinds["early_stop"].holds
+                 and "theorem3_odds" in kinds and not kinds["theorem3_odds"].holds
+                 and t3.details["lemma2_update10_violations"] > 0)
+    return _result("claim8", confirmed, t3.evidence, t3.witnesses, instances=t3.instances)
+
+
+def _same(cid, check_id, verdicts):
+    def claim(r):
+        res = r[check_id]
+        return _result(cid, res.verdict in verdicts, res.evidence, res.witnesses, instances=res.instances)
+    return claim
+
+
+def claim11(r):
+    res = r["coherence_vs_nowak"]
+    confirmed = res.verdict == HOLDS and res.details["strict"] > 0
+    return _result("claim11", confirmed, res.evidence, res.witnesses, instances=res.instances)
+
+
+@evaluator("tie")
+def _evaluate_tie(data):
+    """``P[p_0(h*) < 1/2]`` against ``P[h_0 != h*]`` under the worst tie rule (the proof says lhs >= rhs)."""
+    inst = Instance.from_json(data)
+    p = inst.prior
+    return int(p[inst.true] < Fraction(1, 2)), int(map_is_wrong(p, inst.true)), ">="
+
+
+@evaluator("normalisation")
+def _evaluate_normalisation(data):
+    """``gamma* + (m - 1) beta*`` against 1 (the per-action model, eq. 2)."""
+    m, g, b = int(data["m"]), Fraction(data["gamma_star"]), Fraction(data["beta_star"])
+    return g + (m - 1) * b, 1, "=="
+
+
+def claim12(r):
+    tie = make_witness("tie", "Two hypotheses with equal prior mass: argmax may return the wrong one, while "
+                       "p_0(h*) < 1/2 is false", Instance((((1, -1),), ((-1, 1),)), (Fraction(1, 2), Fraction(1, 2)),
+                                                          0, Fraction(9, 10), Fraction(1, 10), Fraction(4, 5),
+                                                          Fraction(1, 5)).to_json())
+    norms = [make_witness("normalisation", f"gamma* = 0.9, beta* = 0.1 with {m} actions (the paper's experiments)",
+                          {"m": m, "gamma_star": "9/10", "beta_star": "1/10"}) for m in (5, 10)]
+    rejected = []
+    for m in (5, 10):
+        try:
+            NoiseModel(gamma_star=0.9, beta_star=0.1, n_actions=m)
+        except InvalidInputError:
+            rejected.append(m)
+    NoiseModel.aggregated(gamma_star=0.9, n_actions=10)  # the aggregated reading is valid
+    c2, c3 = r["corollary2"], r["corollary3"]
+    at_t_only = [k for k in c2.details["violated_readings"] if k.startswith("at t")]
+    every = [k for k in c2.details["violated_readings"] if k.startswith("every step, C_0")]
+    part_a = (f"Corollary 2 (exact DP, {c2.instances} instances): readings violated: "
+              f"{', '.join(c2.details['violated_readings']) or 'none'}; " +
+              ("the condition at t only is violated while the every-step reading holds, so the condition must "
+               "hold at every step" if at_t_only and not every else
+               "the at-t reading was not separated from the every-step one numerically; the supermartingale "
+               "argument proves only the every-step reading") +
+              f". Corollary 3 (printed setting): violated readings {', '.join(c3.details['violated_readings']) or 'none'}.")
+    confirmed = not tie.holds and all(not w.holds for w in norms) and rejected == [5, 10]
+    evidence = (f"(a) {part_a} (b) Ties: P[p_0(h*) < 1/2] = {tie.lhs} < P[h_0 != h*] = {tie.rhs} with a worst-case "
+                f"argmax, so the step must read P[p_t(h*) <= 1/2]. (c) gamma* + (m - 1) beta* = "
+                f"{norms[0].lhs} (m = 5) and {norms[1].lhs} (m = 10), not 1; NoiseModel rejects the per-action model for "
+                f"m in {rejected} and accepts the aggregated model (10).")
+    return _result("claim12", confirmed, evidence, (tie, *norms), details={"part_a_separated": bool(at_t_only and
+                                                                                                   not every)})
+
+
+_DERIVE = {"claim1": claim1, "claim2": claim2, "claim3": claim3, "claim4": claim4, "claim5": claim5,
+           "claim6": claim6, "claim8": claim8, "claim9": _same("claim9", "structure", (HOLDS,)),
+           "claim10": _same("claim10", "eq11", (REPAIRED,)),
+           "claim11": claim11, "claim12": claim12}
+
+
+def derive(cid, results):
+    """The result of claim ``cid`` from the results of its :data:`DEPENDS` checks."""
+    return _DERIVE[cid](results)
