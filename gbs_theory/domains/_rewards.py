@@ -134,8 +134,12 @@ def sample_rewards(true_reward, n_rewards=500, *, rng=None, sparsity_factor=2.0)
             row[:] = r_star.ravel()
             nnz[k] = n_star
             continue
-        support = gen.choice(n, size=int(gen.integers(low, high + 1)), replace=False)
-        row[support] = values[gen.integers(n_star, size=support.size)]
-        nnz[k] = support.size
+        m = int(gen.integers(low, high + 1))
+        if 2 * m > n:  # the same uniform support, drawn as its (smaller) complement
+            row[:] = values[gen.integers(n_star, size=n)]
+            row[gen.choice(n, size=n - m, replace=False, shuffle=False)] = 0.0
+        else:
+            row[gen.choice(n, size=m, replace=False, shuffle=False)] = values[gen.integers(n_star, size=m)]
+        nnz[k] = m
     rho = (n - nnz + 1.0) / (n + 1.0)  # sparsity_level(rewards), from the counts drawn
     return RewardSample(rewards=rewards.reshape((K,) + r_star.shape), prior=rho / rho.sum(), true_index=true_index)

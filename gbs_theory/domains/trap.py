@@ -19,9 +19,8 @@ layout is ours:
   whose only neighbours are trap rooms, can be left only through a trap.
 * The outer edge stops every move; the goal is not absorbing.
 
-With this layout the shortest way to the goal from the top corners runs through a trap
-and out of its bottom-left cell, and the centre room reaches the goal room through the
-bottom row of rooms.
+With this layout every way to the goal from the top-left and top-right rooms runs
+through a trap and out of its bottom-left cell.
 """
 
 import numbers
