@@ -257,10 +257,12 @@ def test_chain_world_with_overestimated_noise_meets_theorem2():
     assert r.statement("theorem2").constant == "|H|" and "claim 6" in r.statement("theorem2").verdict
 
 
-def test_neighborliness_is_computed_when_not_given():
+def test_neighborliness_and_c_star_are_computed_when_not_given():
     hs, noise, h = _chain()
-    r = conditions(hs, noise, h, c_star=CHAIN_C_STAR)
+    r = conditions(hs, noise, h)
     assert r.neighborliness == 1 and r.condition("one_neighborly").holds
+    assert r.c_star == pytest.approx(CHAIN_C_STAR, abs=1e-7)
+    assert r.applicable == conditions(hs, noise, h, c_star=CHAIN_C_STAR, neighborliness=1).applicable
 
 
 def test_exact_noise_leaves_every_bound_silent():
@@ -376,6 +378,15 @@ def test_report_is_consistent(hs, beta_star, beta_hat, k_nb, data):
     assert r.statement("theorem1").applies == (r.statement("theorem1").conditions_hold
                                                and r.statement("theorem2").applies)
     assert not r.statement("theorem3").applies and not r.statement("corollary3").applies
+
+
+@given(hypothesis_spaces(uniform_prior=True, max_hypotheses=5, max_states=5, max_actions=3))
+def test_one_neighborly_with_c_star_below_one_forces_few_hypotheses(hs):
+    # Claim 9, through the report with c* and the neighborliness computed by their modules.
+    r = conditions(hs, NoiseModel.aggregated(gamma_star=0.9, gamma_hat=0.8, n_actions=hs.n_actions))
+    if r.condition("one_neighborly").holds and r.condition("c_star_below_one").holds:
+        assert r.condition("hypotheses_below_cells").holds
+    assert r.condition("c_star_below_one").holds == (r.c_star < 1)
 
 
 # ---------------------------------------------------------------- bad inputs
