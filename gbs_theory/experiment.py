@@ -161,11 +161,16 @@ def policy_metrics(problem):
 
 @dataclass(frozen=True, eq=False)
 class _Setup:
-    """Everything a batch of trials needs, shipped once to each worker."""
+    """Everything a batch of trials needs, shipped to the workers (not the problem's reward sample).
 
-    problem: Problem
+    ``atom_hypothesis`` maps the belief's atoms to hypotheses, or is None when they are the
+    hypotheses themselves.
+    """
+
     atoms: HypothesisSpace
     atom_hypothesis: np.ndarray
+    n_hypotheses: int
+    true_hypothesis: int
     rewards: np.ndarray
     noise: NoiseModel
     expert: NoisyExpert
@@ -190,7 +195,7 @@ def _reward_atoms(problem):
              f"rewards of shape {problem.rewards.shape}")
     if all(len(s) == 1 for s in hs.sources):
         order = np.array([s[0] for s in hs.sources])
-        return hs, np.arange(hs.n_hypotheses), problem.rewards[order]
+        return hs, None, problem.rewards[order]
     hoi = hs.hypothesis_of_input
     atoms = HypothesisSpace(signs=hs.signs[hoi], prior=problem.prior, cell_of_state=hs.cell_of_state,
                             cells=hs.cells, sources=tuple(np.array([j]) for j in range(hoi.size)),
@@ -237,14 +242,13 @@ def _simulate(setup, strategy, start, stop):
 
 def _record_metrics(setup, beliefs, out, t):
     log_p = beliefs.log_probabilities
-    if setup.atom_hypothesis.size != setup.problem.hypotheses.n_hypotheses or not np.array_equal(
-            setup.atom_hypothesis, np.arange(setup.atom_hypothesis.size)):
-        p = np.zeros((log_p.shape[0], setup.problem.hypotheses.n_hypotheses))
+    if setup.atom_hypothesis is not None:
+        p = np.zeros((log_p.shape[0], setup.n_hypotheses))
         np.add.at(p.T, setup.atom_hypothesis, np.exp(log_p).T)
         with np.errstate(divide="ignore"):
             log_p = np.log(p)
     best = log_p.argmax(axis=1)
-    h_star = setup.problem.true_hypothesis
+    h_star = setup.true_hypothesis
     unique_top = (log_p >= log_p[:, [h_star]]).sum(axis=1) == 1
     out["map_correct"][:, t] = (best == h_star) & unique_top
     out["accuracy"][:, t] = setup.accuracy[best]
@@ -342,7 +346,7 @@ def _run_task(setup, strategy, start, stop):
 
 
 def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, noise=None, sigma=None,
-                   sigma_hat=None, directory=None, batch_size=50, n_jobs=1, client=None, progress=False):
+                   sigma_hat=None, directory=None, batch_size=50, n_jobs=1, client=None, progress=True):
     """Run every strategy for ``n_trials`` trials of ``n_steps`` queries against a noisy expert.
 
     Parameters
@@ -368,8 +372,8 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
         Local worker processes (joblib); ``1`` runs in this process.
     client : dask.distributed.Client, optional
         Run the batches on this Dask cluster instead (``n_jobs`` is then ignored).
-    progress : bool, default False
-        Show a progress bar over the batches (tqdm).
+    progress : bool, default True
+        Show a progress bar over the batches (tqdm, on standard error).
 
     Returns
     -------
@@ -403,12 +407,15 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
     if wants_rewards:
         atoms, atom_hypothesis, rewards = _reward_atoms(problem)
     else:
-        atoms, atom_hypothesis, rewards = problem.hypotheses, np.arange(problem.hypotheses.n_hypotheses), None
+        atoms, atom_hypothesis, rewards = problem.hypotheses, None, None
     accuracy, value_loss = policy_metrics(problem)
     expert = NoisyExpert.from_problem(problem, noise=noise, sigma=sigma)
-    setup = _Setup(problem, atoms, atom_hypothesis, rewards, noise, expert, sigma_hat, accuracy, value_loss,
-                   n_steps, seed)
-    root = None if directory is None else Path(directory) / f"{problem.name}-{_digest(_problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)}"
+    setup = _Setup(atoms, atom_hypothesis, problem.hypotheses.n_hypotheses, problem.true_hypothesis, rewards,
+                   noise, expert, sigma_hat, accuracy, value_loss, n_steps, seed)
+    root = None
+    if directory is not None:
+        key = _digest(_problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)
+        root = Path(directory) / f"{_safe(problem.name)}-{key}"
     tasks, done, folders = [], {}, {}
     for name, strategy in named.items():
         folder = None if root is None else root / f"{_safe(name)}-{_digest(strategy)}"
@@ -417,8 +424,11 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
         bound = strategy.bind(problem, noise, sigma_hat)
         tasks += [(name, bound, a, b) for a, b in _missing_batches(done[name], n_trials, batch_size)]
     if root is not None:
-        root.mkdir(parents=True, exist_ok=True)
-        _write_description(root, problem, noise, sigma, sigma_hat, n_steps, seed, named, folders)
+        _write_json(root / "experiment.json", {
+            "problem": problem.name, "params": {k: repr(v) for k, v in problem.params.items()},
+            "noise": repr(noise), "sigma": sigma, "sigma_hat": sigma_hat, "n_steps": n_steps, "seed": seed})
+        for name, strategy in named.items():
+            _write_json(folders[name] / "strategy.json", {"name": name, "repr": repr(strategy)})
     n_computed = {name: 0 for name in named}
     for name, start, stop, arrays in _execute(setup, tasks, n_jobs, client, progress):
         done[name][(start, stop)] = arrays
@@ -489,15 +499,10 @@ def _safe(name):
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in str(name))
 
 
-def _write_description(root, problem, noise, sigma, sigma_hat, n_steps, seed, named, folders):
-    path = root / "experiment.json"
-    if path.exists():
-        return
-    text = json.dumps({"problem": problem.name, "params": {k: repr(v) for k, v in problem.params.items()},
-                       "noise": repr(noise), "sigma": sigma, "sigma_hat": sigma_hat, "n_steps": n_steps,
-                       "seed": seed, "strategies": {n: {"repr": repr(s), "folder": folders[n].name}
-                                                     for n, s in named.items()}}, indent=1)
-    fd, tmp = tempfile.mkstemp(dir=root, suffix=".tmp")
+def _write_json(path, content):
+    """Write ``content`` to ``path`` atomically (a temporary file, then ``os.replace``)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
     with os.fdopen(fd, "w") as f:
-        f.write(text)
+        json.dump(content, f, indent=1)
     os.replace(tmp, path)

@@ -115,16 +115,16 @@ def uniforms(rngs, n):
 def choose(mask, u):
     """The ``floor(u * count)``-th true entry of each row of ``mask`` (T, n): a uniform pick.
 
-    Rows without a true entry give 0; ``u`` has shape (T,). Costs ``O(T n)`` once, by
-    reading the true entries in row order.
+    Rows without a true entry give 0; ``u`` has shape (T,). One ``flatnonzero`` per row:
+    when most entries tie (a concentrated posterior makes ``W = 1`` everywhere) this is
+    several times faster than a cumulative count over the whole array.
     """
-    count = mask.sum(axis=1)
+    count = np.count_nonzero(mask, axis=1)
     k = np.minimum((u * count).astype(np.int64), np.maximum(count - 1, 0))
-    _, cols = np.nonzero(mask)
-    if cols.size == 0:
-        return np.zeros(mask.shape[0], dtype=np.int64)
-    starts = np.cumsum(count) - count
-    return np.where(count > 0, cols[np.minimum(starts + k, cols.size - 1)], 0)
+    out = np.zeros(mask.shape[0], dtype=np.int64)
+    for t in np.flatnonzero(count):
+        out[t] = np.flatnonzero(mask[t])[k[t]]
+    return out
 
 
 def tied_choice(mask, u, tie):
