@@ -41,7 +41,7 @@ def _report(args):
 
     result = build_report(args.domain, args.out, n_trials=args.trials, n_steps=args.steps, seed=args.seed,
                           use_cache=not args.no_cache, beta_hat="default" if args.beta_hat is None else args.beta_hat,
-                          command="gbs-theory " + " ".join(args.argv))
+                          verdict_budget=args.verdict_budget, command="gbs-theory " + " ".join(args.argv))
     total = sum(result.timings.values())
     print(f"wrote {result.html} and {result.markdown} ({total:.1f} s)")
     for section in result.sections:
@@ -76,6 +76,8 @@ def build_parser():
     report.add_argument("--seed", type=int, default=0)
     report.add_argument("--beta-hat", type=float, default=None,
                         help="the learner's betahat (default: 0.25 for the chain world, else the domain's own)")
+    report.add_argument("--verdict-budget", type=float, default=20.0,
+                        help="seconds for the proofs-check verdicts on the report's statements (default 20)")
     report.add_argument("--no-cache", action="store_true", help="recompute every stage instead of reading the cache")
     report.set_defaults(func=_report)
 

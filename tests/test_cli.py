@@ -29,17 +29,18 @@ def test_console_script_runs():
 def test_report_writes_the_default_folder_named_after_the_domain(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("GBS_THEORY_CACHE", str(tmp_path / "cache"))
-    assert main(["report", "--trials", "4", "--steps", "5", "--seed", "2"]) == 0
+    assert main(["report", "--trials", "4", "--steps", "5", "--seed", "2", "--verdict-budget", "0"]) == 0
     out = capsys.readouterr().out
     assert "wrote chain/report.html and chain/report.md" in out
     for name in ("report.html", "report.md", "metadata.json"):
         assert (tmp_path / "chain" / name).is_file()
     meta = (tmp_path / "chain" / "metadata.json").read_text()
-    assert '"command": "gbs-theory report --trials 4 --steps 5 --seed 2"' in meta
+    assert '"command": "gbs-theory report --trials 4 --steps 5 --seed 2 --verdict-budget 0"' in meta
     assert (tmp_path / "cache").is_dir()
+    assert "Not run: the verdict budget is 0 s" in (tmp_path / "chain" / "report.md").read_text()
 
 
-@pytest.mark.parametrize("argv", [["report", "--trials", "0"], ["report", "--steps", "-3"],
+@pytest.mark.parametrize("argv", [["report", "--trials", "0"], ["report", "--steps", "-3"], ["report", "--verdict-budget", "x"],
                                   ["report", "--domain", "nowhere"], ["figures", "--trials", "x"],
                                   ["figures", "--only", "5"]])
 def test_report_and_figures_reject_bad_options(argv, capsys):

@@ -27,7 +27,7 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 def report(tmp_path_factory):
     root = tmp_path_factory.mktemp("report")
     result = build_report("chain", root / "chain", n_trials=20, n_steps=15, seed=3, domain_params={"n_states": 8},
-                          cache_dir=root / "cache", progress=False)
+                          cache_dir=root / "cache", progress=False, verdict_budget=1.0)
     return result, root
 
 
@@ -114,17 +114,36 @@ def test_neighbor_graph_data_is_the_chain_path(report):
 
 def test_second_report_reads_the_cache_and_no_cache_recomputes(report, tmp_path):
     result, root = report
-    again = build_report("chain", tmp_path / "again", n_trials=20, n_steps=15, seed=3,
+    again = build_report("chain", tmp_path / "again", n_trials=20, n_steps=15, seed=3, verdict_budget=1.0,
                          domain_params={"n_states": 8}, cache_dir=root / "cache", progress=False)
     structure_cached = any(_optional(m)[0] is not None for m in ("neighborhood", "coherence"))
     stages = {s["stage"]: s["cache"] for s in json.loads(again.metadata.read_text())["stages"]}
     assert stages["problem"] == "read back" and stages["structure"] == ("read back" if structure_cached else "-")
+    if _optional("proofs_check.registry", "run_checks")[0] is not None:
+        assert stages["verdicts"] == "read back"
+    if _optional("experiment", "run_experiment")[0] is not None:
+        assert stages["runs"] == "read back"
     assert (tmp_path / "again" / "report.md").read_text().split("## Run metadata")[0] == \
         result.markdown.read_text().split("## Run metadata")[0]
-    forced = build_report("chain", tmp_path / "forced", n_trials=20, n_steps=15, seed=3,
+    forced = build_report("chain", tmp_path / "forced", n_trials=20, n_steps=15, seed=3, verdict_budget=0.0,
                           domain_params={"n_states": 8}, cache_dir=root / "cache", use_cache=False, progress=False)
     stages = {s["stage"]: s["cache"] for s in json.loads(forced.metadata.read_text())["stages"]}
     assert stages["problem"] == "computed" and stages["structure"] == ("computed" if structure_cached else "-")
+    if _optional("experiment", "run_experiment")[0] is not None:
+        assert stages["runs"] == "computed"
+
+
+def test_verdicts_section_lists_the_checks_of_the_reports_statements(report):
+    from gbs_theory.report.domain_report import VERDICT_IDS
+
+    result, _ = report
+    section = next(s for s in result.sections if s.key == "verdicts")
+    if _optional("proofs_check.registry", "run_checks")[0] is None:
+        assert not section.available
+        return
+    (table,) = [b for b in section.blocks if isinstance(b, Table)]
+    assert [row[0] for row in table.rows] == list(VERDICT_IDS)
+    assert {row[2] for row in table.rows} <= {"holds", "violated", "holds after repair", "could not run"}
 
 
 def test_metadata_records_version_seed_parameters_and_stage_times(report):

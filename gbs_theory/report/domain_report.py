@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
+from .._validation import check_scalar
 from ..domains import get_domain
 from ..noise import NoiseModel
 from . import sections
@@ -97,7 +98,7 @@ class _Stages:
 
 
 def _optional(module, *names):
-    """``(module, None)`` if ``gbs_theory.<module>`` exists with ``names``, else ``(None, reason)``.
+    """``(module, None)`` if ``gbs_theory.<module>`` (or ``proofs_check...``) exists with ``names``, else ``(None, reason)``.
 
     Only the absence of that very module (or of a name in it) counts as "not available";
     any other import error inside it propagates, so a broken module is never hidden.
@@ -142,7 +143,7 @@ def _exact(noise):
 
 
 def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0, use_cache=True, beta_hat="default",
-                 delta=0.05, domain_params=None, cache_dir=None, progress=True, command=None):
+                 delta=0.05, verdict_budget=20.0, domain_params=None, cache_dir=None, progress=True, command=None):
     """Compute and write the report of one domain.
 
     Parameters
@@ -162,6 +163,9 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
         domain if listed, else the domain's noise; ``None`` the domain's noise.
     delta : float, default 0.05
         The confidence of Corollary 1's sample complexity.
+    verdict_budget : float, default 20
+        Seconds given to ``proofs_check`` for the verdicts on the statements the report
+        relies on (``proofs-check`` itself defaults to 200 s for every statement); 0 skips them.
     domain_params : dict, optional
         Keyword arguments of the domain constructor (e.g. ``{"n_states": 8}``).
     cache_dir : path-like, optional
@@ -179,6 +183,7 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
 
     out = Path(out if out is not None else domain)
     domain_params = dict(domain_params or {})
+    verdict_budget = check_scalar(verdict_budget, "verdict_budget", "build_report", low=0.0)
     chosen_by_default = beta_hat == "default" and domain in REPORT_BETA_HAT
     if beta_hat == "default":
         beta_hat = REPORT_BETA_HAT.get(domain)
@@ -196,7 +201,7 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
         body += _structure_sections(problem, structure, out, figures)
         bound_sections, bounds = stages.run("bounds", lambda: _bounds_sections(problem, noise, structure, delta))
         body += bound_sections
-        body += stages.run("verdicts", lambda: [_verdicts_section(cache, seed)])
+        body += stages.run("verdicts", lambda: [_verdicts_section(cache, seed, verdict_budget)])
         body += stages.run("runs", lambda: _runs_sections(problem, noise, structure, bounds, cache, key, n_trials,
                                                           n_steps, out, figures, progress))
         metadata = {
@@ -204,6 +209,7 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
             "command": command or f"gbs-theory report --domain {domain}",
             "parameters": {"domain": domain, **{f"domain.{k}": v for k, v in domain_params.items()},
                            "seed": seed, "n_trials": n_trials, "n_steps": n_steps, "use_cache": use_cache, "delta": delta,
+                           "verdict_budget": verdict_budget,
                            "beta_hat": "domain's own" if beta_hat is None else beta_hat},
             "versions": _versions(__version__),
         }
@@ -329,36 +335,30 @@ def _structure_sections(problem, structure, out, figures):
                                        graph_figure, GRAPH_MAX_CELLS)]
 
 
-def _bound_numbers(mod, problem, noise, c_star, delta):
-    """epsilon (both forms), lambda (Theorem 2, Corollary 2) and Corollary 1's sample complexity for one noise."""
+def _bound_numbers(mod, problem, noise, structure, delta):
+    """The conditions report, epsilon in both forms and Corollary 1's sample complexity for one noise model."""
     hs = problem.hypotheses
-    eps = mod.epsilon(noise)
-    lam = mod.rate_lambda(eps, c_star)
-    return {"noise": noise, "epsilon": eps, "epsilon_printed": mod.epsilon_printed(noise), "lambda": lam,
-            "lambda_corollary2": mod.rate_lambda(eps, c_star, "corollary2"),
-            "sample_complexity": mod.sample_complexity(delta, lam, hs.n_hypotheses,
+    coherence, neighborhood = structure["coherence"], structure["neighborhood"]
+    report = mod.conditions(hs, noise, problem.true_hypothesis,
+                            c_star=None if coherence.missing else coherence.value.c_star,
+                            neighborliness=None if neighborhood.missing else neighborhood.value["neighborliness"])
+    return {"noise": noise, "conditions": report, "epsilon": mod.epsilon(noise),
+            "epsilon_printed": mod.epsilon_printed(noise),
+            "sample_complexity": mod.sample_complexity(delta, report.lambda_theorem2, hs.n_hypotheses,
                                                        float(hs.prior[problem.true_hypothesis]))}
 
 
 def _bounds(problem, noise, structure, delta):
-    """The bound numbers of the report's noise and of the exact noise model, or why they are missing."""
-    coherence = structure["coherence"]
-    if coherence.missing:
-        return {"report": Outcome(missing=f"lambda needs c*, and {coherence.missing}")}
-    c_star = coherence.value.c_star
-    names = ("epsilon", "epsilon_printed", "rate_lambda", "sample_complexity", "theorem2_bound")
-    outcomes = {"report": _attempt("bounds", names, lambda mod: _bound_numbers(mod, problem, noise, c_star, delta))}
-    if not noise.is_exact:
-        outcomes["exact"] = _attempt("bounds", names,
-                                     lambda mod: _bound_numbers(mod, problem, _exact(noise), c_star, delta))
-    return outcomes
+    """The bound numbers of the report's noise and, if different, of the exact noise model."""
+    names = ("conditions", "epsilon", "epsilon_printed", "sample_complexity", "theorem2_bound")
+    noises = {"report": noise} if noise.is_exact else {"report": noise, "exact": _exact(noise)}
+    return {k: _attempt("bounds", names, lambda mod, n=n: _bound_numbers(mod, problem, n, structure, delta))
+            for k, n in noises.items()}
 
 
 def _bounds_sections(problem, noise, structure, delta):
-    conditions = _attempt("bounds", ("conditions",), lambda mod: mod.conditions(problem.hypotheses, noise))
     bounds = _bounds(problem, noise, structure, delta)
-    return [sections.conditions_section(conditions),
-            sections.bounds_section(problem, structure, bounds, delta)], bounds
+    return [sections.conditions_section(bounds), sections.bounds_section(bounds, delta)], bounds
 
 
 VERDICT_IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "eq9",
@@ -366,12 +366,23 @@ VERDICT_IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "eq9",
 """The ``proofs_check`` statements and claims that bear on what a domain report shows."""
 
 
-def _verdicts_section(cache, seed):
-    title = "Verdicts of proofs-check on these statements"
-    mod, why = _optional("proofs_check.api", "run_checks")
-    if mod is None:
-        return unavailable("verdicts", title, "proofs_check", why)
-    raise NotImplementedError
+def _verdicts_section(cache, seed, budget):
+    """The verdicts of ``proofs_check`` on the statements this report relies on, run within ``budget`` seconds.
+
+    A budget of 0 skips them (a quick report); the section then says so.
+    """
+    if budget == 0:
+        return Section("verdicts", sections.VERDICTS_TITLE, (Paragraph(
+            "Not run: the verdict budget is 0 s (`--verdict-budget 0`). Run `proofs-check` for every statement's "
+            "verdict."),), available=False)
+
+    def run(mod):
+        results, errors = mod.run_checks(VERDICT_IDS, budget=budget, seed=seed)
+        return {"results": results, "errors": errors}
+
+    outcome = _attempt("proofs_check.registry", ("run_checks",), run, cache, "verdicts",
+                       {"ids": VERDICT_IDS, "budget": budget, "seed": seed})
+    return sections.verdicts_section(outcome, budget, seed)
 
 
 def _learners(mod, coherence):
@@ -418,13 +429,13 @@ def _runs_sections(problem, noise, structure, bounds, cache, key, n_trials, n_st
     if not report_bound.missing:
         hs = problem.hypotheses
         curve = _attempt("bounds", ("theorem2_bound",), lambda mod: mod.theorem2_bound(
-            np.arange(n_steps + 1), report_bound.value["lambda"], hs.n_hypotheses,
+            np.arange(n_steps + 1), report_bound.value["conditions"].lambda_theorem2, hs.n_hypotheses,
             float(hs.prior[problem.true_hypothesis])))
     blocks_error, blocks_learning = [], []
     if runs.missing and (curve is None or curve.missing):
         return [unavailable("error", ERROR_TITLE, "gbs_theory.experiment", runs.missing),
                 unavailable("learning", LEARNING_TITLE, "gbs_theory.experiment", runs.missing)]
-    table, empirical, drawn = _error_table(problem, structure, report_bound, curve, runs)
+    table, empirical, drawn = _error_table(report_bound, curve, runs)
     if table is not None:
         fig = error_bound_figure(table, empirical, drawn, floor=0.5 / n_trials,
                                  title=f"{problem.name}: Theorem 2 against P[h_t != h*]")
@@ -434,7 +445,7 @@ def _runs_sections(problem, noise, structure, bounds, cache, key, n_trials, n_st
             f"Empirical P[h_t != h*] over {n_trials} trials with 95% Wilson intervals (shaded), log scale; "
             f"estimates of 0 sit on the bottom edge. Black: Theorem 2's bound as printed, |H|(1 - lambda)^t, and "
             f"as its proof gives it, C_0(1 - lambda)^t (claim 5), where they say something.", table))
-    sections_out = [sections.error_section(ERROR_TITLE, structure, report_bound, curve, runs, blocks_error)]
+    sections_out = [sections.error_section(ERROR_TITLE, report_bound, curve, runs, blocks_error)]
     if runs.missing:
         sections_out.append(unavailable("learning", LEARNING_TITLE, "gbs_theory.experiment", runs.missing))
     else:
@@ -453,14 +464,12 @@ def _runs_sections(problem, noise, structure, bounds, cache, key, n_trials, n_st
     return sections_out
 
 
-def _error_table(problem, structure, report_bound, curve, runs):
+def _error_table(report_bound, curve, runs):
     """The table of the error figure: ``t``, each learner's error with its interval, the bounds that bite."""
     drawn = []
     table = {}
     if curve is not None and not curve.missing:
-        nb = structure["neighborhood"].value
-        reasons = sections.vacuity(report_bound.value, nb and nb["neighborliness"], structure["coherence"].value.c_star)
-        if not reasons:
+        if report_bound.value["conditions"].statement("theorem2").applies:
             table = {"t": curve.value.t, "|H|(1-lambda)^t (printed)": curve.value.printed,
                      "C_0(1-lambda)^t (proof)": curve.value.proved}
             drawn = list(table)[1:]

@@ -9,10 +9,10 @@ column is a library result.
 
 import numpy as np
 
-from .document import Paragraph, Preformatted, Section, Table, fmt, unavailable
+from .document import Paragraph, Section, Table, fmt, unavailable
 
 __all__ = ["problem_section", "structure_section", "conditions_section", "bounds_section", "verdicts_section",
-           "error_section", "learning_section", "metadata_section", "noise_rows", "warning_blocks", "vacuity",
+           "error_section", "learning_section", "metadata_section", "noise_rows", "warning_blocks",
            "report_steps"]
 
 
@@ -87,25 +87,52 @@ def structure_section(hs, neighborhood, coherence, graph_figure, max_cells):
         blocks.append(Paragraph(f"Coherence: not available yet: {coherence.missing}."))
     else:
         c = coherence.value
-        lower, upper = float(np.max(c.lower)), float(np.max(c.upper))
+        lower, upper = c.c_star_bounds
         rows = [("c* = max_a c_a", fmt(c.c_star, 6)),
-                ("certified lower bound (from the dual q)", fmt(lower, 8)),
-                ("certified upper bound (from the primal mu)", fmt(upper, 8)),
-                ("certificate gap upper - lower", f"{upper - lower:.2e}"),
-                ("c* < 1 (else lambda = 0, claim 9)", fmt(bool(c.c_star < 1)))]
-        rows += [(f"c_a for action {a}", fmt(v, 6)) for a, v in enumerate(np.atleast_1d(c.per_action))]
+                ("certified lower bound max_a min_i (q_a^T M_a)_i", fmt(lower, 8)),
+                ("certified upper bound max_a max_h (M_a mu_a)_h", fmt(upper, 8)),
+                ("certificate gap max_a (upper_a - lower_a)", f"{c.gap:.2e}"),
+                ("c* < 1 (else lambda = 0, claim 9)", fmt(bool(c.c_star < 1))),
+                ("solve time (s)", f"{c.wall_time:.3g}")]
+        rows += [(f"c_a for action {a} (game reduced to {r} x {k}, {g.method})", fmt(v, 6))
+                 for a, (v, (r, k), g) in enumerate(zip(c.per_action, c.reduced_shapes, c.games))]
         blocks.append(Table(("coherence (the LP of Section 1)", "value"), rows))
         blocks += warning_blocks(coherence)
     available = not (neighborhood.missing and coherence.missing)
     return Section("structure", "Structure of (X, H): neighbourhoods and coherence", tuple(blocks), available)
 
 
-def conditions_section(conditions):
-    """Every assumption of Theorems 1-3 and Corollaries 1-3 on this space and noise (``bounds.conditions``)."""
+def _who(kind):
+    return "this report's learner" if kind == "report" else "the exact model (betahat = beta*)"
+
+
+def conditions_section(bounds):
+    """Every assumption of Theorems 1-3 and Corollaries 1-3 here, and which statements apply (``bounds.conditions``).
+
+    ``bounds`` maps ``"report"`` (and ``"exact"`` when the report's learner is not exact) to
+    outcomes holding a :class:`~gbs_theory.bounds.ConditionsReport` under ``"conditions"``.
+    """
     title = "Conditions of the theorems"
-    if conditions.missing:
-        return unavailable("conditions", title, "gbs_theory.bounds", conditions.missing)
-    return Section("conditions", title, (Preformatted(str(conditions.value)), *warning_blocks(conditions)))
+    if bounds["report"].missing:
+        return unavailable("conditions", title, "gbs_theory.bounds", bounds["report"].missing)
+    report = bounds["report"].value["conditions"]
+    blocks = [Paragraph(f"|H| = {report.n_hypotheses}, N = {report.n_cells}, m = {report.n_actions}, noise model "
+                        f"{report.noise_model}; eps = {fmt(report.epsilon, 6)}, c* = {fmt(report.c_star, 6)}, "
+                        f"neighborliness = {report.neighborliness}, C_0 = {fmt(report.c0, 6)}.")]
+    kinds = [k for k in ("report", "exact") if k in bounds and not bounds[k].missing]
+    for kind in kinds:
+        rep = bounds[kind].value["conditions"]
+        blocks.append(Table(("statement", "verdict", "why not"),
+                            [(s.title, s.verdict, " ".join(s.reasons) or "-") for s in rep.statements],
+                            caption=f"Statements, for {_who(kind)}."))
+    blocks.append(Table(("condition", "holds", "value", "needed by", "why it matters"),
+                        [(c.label, "yes" if c.holds else "**no**", c.detail, ", ".join(c.used_by) or "-", c.why)
+                         for c in report.conditions],
+                        caption=f"Conditions, for {_who('report')}."))
+    caveats = [f"{s.title}: {c}" for s in report.statements for c in s.caveats]
+    if caveats:
+        blocks.append(Paragraph("Caveats, whatever the input: " + " ".join(caveats)))
+    return Section("conditions", title, tuple(blocks))
 
 
 def _range(v, digits=4):
@@ -113,52 +140,59 @@ def _range(v, digits=4):
     return fmt(lo, digits) if lo == hi else f"{fmt(lo, digits)} .. {fmt(hi, digits)} (min over cells first)"
 
 
-def vacuity(numbers, neighborliness, c_star):
-    """Why Theorem 2 says nothing here, as a list of reasons (empty when its bound bites)."""
-    reasons = []
-    if float(np.min(numbers["epsilon"])) <= 0:
-        reasons.append(f"epsilon = {fmt(float(np.min(numbers['epsilon'])))} <= 0 (eq. 9: betahat <= beta* somewhere, "
-                       "claim 4, or betahat >= 1/m, claim 3), so lambda = 0")
-    if c_star >= 1:
-        reasons.append("c* = 1, so lambda = 0 (claim 9)")
-    if neighborliness is not None and neighborliness > 1:
-        reasons.append(f"(X, H) is only {neighborliness}-neighborly, and Theorem 2 requires 1-neighborly")
-    return reasons
-
-
-def bounds_section(problem, structure, bounds, delta):
+def bounds_section(bounds, delta):
     """epsilon, lambda and Corollary 1's sample complexity, for the report's noise and the exact model."""
     title = "Bounds: epsilon, lambda, Corollary 1"
     if bounds["report"].missing:
         return unavailable("bounds", title, "gbs_theory.bounds", bounds["report"].missing)
-    columns = [k for k in ("report", "exact") if k in bounds and not bounds[k].missing]
-    header = ("quantity", *("this report's learner" if k == "report" else "exact model (betahat = beta*)"
-                            for k in columns))
-    values = {k: bounds[k].value for k in columns}
-    sc = {k: values[k]["sample_complexity"] for k in columns}
+    kinds = [k for k in ("report", "exact") if k in bounds and not bounds[k].missing]
+    values = {k: bounds[k].value for k in kinds}
+    rep = {k: values[k]["conditions"] for k in kinds}
+    sc = {k: values[k]["sample_complexity"] for k in kinds}
     rows = [
-        ("betahat", *(_range(values[k]["noise"].beta_hat) for k in columns)),
-        ("epsilon, eq. (9) closed form", *(_range(values[k]["epsilon"]) for k in columns)),
-        ("epsilon, Appendix A.3 factorisation as printed", *(_range(values[k]["epsilon_printed"]) for k in columns)),
-        ("lambda, Theorem 2 = eps min((1 - c*)/2, 1/4)", *(fmt(values[k]["lambda"]) for k in columns)),
-        ("lambda, Corollary 2 = eps (1 - c*)/2", *(fmt(values[k]["lambda_corollary2"]) for k in columns)),
-        (f"Corollary 1: t >= log(|H|/delta)/lambda, delta = {fmt(delta)}", *(fmt(sc[k].printed) for k in columns)),
-        ("same with C_0 for |H| (claim 5)", *(fmt(sc[k].proved) for k in columns)),
-        ("smallest t with |H|(1 - lambda)^t <= delta", *(fmt(sc[k].smallest_printed) for k in columns)),
-        ("smallest t with C_0(1 - lambda)^t <= delta", *(fmt(sc[k].smallest_proved) for k in columns)),
+        ("betahat", *(_range(values[k]["noise"].beta_hat) for k in kinds)),
+        ("epsilon, eq. (9) closed form", *(_range(values[k]["epsilon"]) for k in kinds)),
+        ("epsilon, Appendix A.3 factorisation as printed", *(_range(values[k]["epsilon_printed"]) for k in kinds)),
+        ("c*", *(fmt(rep[k].c_star, 6) for k in kinds)),
+        ("lambda, Theorem 2 = eps min((1 - c*)/2, 1/4)", *(fmt(rep[k].lambda_theorem2) for k in kinds)),
+        ("lambda, Corollaries 2-3 = eps (1 - c*)/2", *(fmt(rep[k].lambda_corollary2) for k in kinds)),
+        ("C_0 = (1 - p_0(h*))/p_0(h*)", *(fmt(rep[k].c0) for k in kinds)),
+        (f"Corollary 1: t >= log(|H|/delta)/lambda, delta = {fmt(delta)}", *(fmt(sc[k].printed) for k in kinds)),
+        ("same with C_0 for |H| (claim 5)", *(fmt(sc[k].proved) for k in kinds)),
+        ("smallest t with |H|(1 - lambda)^t <= delta", *(fmt(sc[k].smallest_printed) for k in kinds)),
+        ("smallest t with C_0(1 - lambda)^t <= delta", *(fmt(sc[k].smallest_proved) for k in kinds)),
     ]
-    blocks = [Table(header, rows)]
-    nb = structure["neighborhood"].value
-    c_star = structure["coherence"].value.c_star
-    for k in columns:
-        reasons = vacuity(values[k], nb and nb["neighborliness"], c_star)
-        who = header[1 + columns.index(k)]
-        if reasons:
-            blocks.append(Paragraph(f"**Vacuous** for {who}: " + "; ".join(reasons) + "."))
+    blocks = [Table(("quantity", *(_who(k) for k in kinds)), rows)]
+    for k in kinds:
+        theorem2 = rep[k].statement("theorem2")
+        if theorem2.applies:
+            blocks.append(Paragraph(f"For {_who(k)} Theorem 2 applies ({theorem2.verdict}) and its bound decays: "
+                                    f"lambda = {fmt(rep[k].lambda_theorem2)} > 0."))
         else:
-            blocks.append(Paragraph(f"For {who} Theorem 2's bound decays: lambda = {fmt(values[k]['lambda'])} > 0."))
+            blocks.append(Paragraph(f"**Vacuous** for {_who(k)}: Theorem 2 {theorem2.verdict}. "
+                                    + " ".join(theorem2.reasons)))
         blocks += warning_blocks(bounds[k])
     return Section("bounds", title, tuple(blocks))
+
+
+VERDICTS_TITLE = "Verdicts of proofs-check on these statements"
+
+
+def verdicts_section(outcome, budget, seed):
+    """The verdicts of ``proofs_check`` (statement, verdict, instances, margin, evidence) that bear on the report."""
+    title = VERDICTS_TITLE
+    if outcome.missing:
+        return unavailable("verdicts", title, "proofs_check", outcome.missing)
+    results, errors = outcome.value["results"], outcome.value["errors"]
+    rows = [(r.id, r.title, r.verdict, r.instances, "-" if r.worst_margin is None else fmt(r.worst_margin),
+             r.evidence) for r in results.values()]
+    rows += [(cid, "-", "could not run", "-", "-", text.strip().splitlines()[-1]) for cid, text in errors.items()]
+    blocks = [Paragraph(f"Checked by `proofs_check` within {fmt(budget)} s (seed {seed}) on small instances it "
+                        "searches for, exact where possible; `proofs-check` gives every statement with its "
+                        "witnesses, with a larger budget. A margin below 0 means the printed statement was "
+                        "broken somewhere."),
+              Table(("id", "statement", "verdict", "instances", "worst margin", "evidence"), rows)]
+    return Section("verdicts", title, tuple(blocks + warning_blocks(outcome)))
 
 
 def report_steps(n_steps):
@@ -170,23 +204,25 @@ def _interval(summary, t):
     return f"{summary.error_rate[t]:.3f} [{summary.error_low[t]:.3f}, {summary.error_high[t]:.3f}]"
 
 
-def error_section(title, structure, report_bound, curve, runs, figure_blocks):
+def error_section(title, report_bound, curve, runs, figure_blocks):
     """Theorem 2's bound (printed and C_0 forms) beside the empirical ``P[h_t != h*]`` of each learner."""
     blocks = []
     if report_bound.missing:
         blocks.append(Paragraph(f"Theorem 2's bound: not available yet: {report_bound.missing}."))
     else:
-        nb = structure["neighborhood"].value
-        reasons = vacuity(report_bound.value, nb and nb["neighborliness"], structure["coherence"].value.c_star)
-        if reasons:
-            blocks.append(Paragraph("**Theorem 2 says nothing here**, so its curve is not drawn: " + "; ".join(reasons)
-                                    + ". The empirical error is shown alone."))
+        theorem2 = report_bound.value["conditions"].statement("theorem2")
+        if not theorem2.applies:
+            blocks.append(Paragraph(f"**Theorem 2 says nothing here** ({theorem2.verdict}), so its curve is not "
+                                    "drawn; the empirical error is shown alone. " + " ".join(theorem2.reasons)))
         else:
             b = curve.value
+            form = ("only the proof's C_0 form holds (C_0 > |H|, claim 5)" if theorem2.constant == "C_0" else
+                    "the printed form follows from the proof's C_0 form")
             blocks.append(Paragraph(
-                f"Theorem 2 applies (1-neighborly, c* < 1, epsilon > 0): P[h_t != h*] <= |H|(1 - lambda)^t with "
-                f"|H| = {b.n_hypotheses}, lambda = {fmt(b.lam)}; its proof gives C_0(1 - lambda)^t with "
-                f"C_0 = (1 - p_0(h*))/p_0(h*) = {fmt(b.c0)} (claim 5)."))
+                f"Theorem 2 {theorem2.verdict}: P[h_t != h*] <= |H|(1 - lambda)^t with |H| = {b.n_hypotheses}, "
+                f"lambda = {fmt(b.lam)}; its proof gives C_0(1 - lambda)^t with C_0 = (1 - p_0(h*))/p_0(h*) = "
+                f"{fmt(b.c0)}; here {form}. The theorem's scope is Algorithm 1 testing W > c* (claim 6), the "
+                f"'v1 repaired' learner; the others are shown for comparison."))
     if runs.missing:
         blocks.append(Paragraph(f"Empirical error: not available yet: {runs.missing}."))
     else:
@@ -194,7 +230,7 @@ def error_section(title, structure, report_bound, curve, runs, figure_blocks):
         n_steps = int(next(iter(summaries.values())).steps[-1])
         steps = report_steps(n_steps)
         rows = [(label, *(_interval(s, t) for t in steps)) for label, s in summaries.items()]
-        if curve is not None and not curve.missing and curve.value.informative:
+        if curve is not None and not curve.missing and report_bound.value["conditions"].statement("theorem2").applies:
             rows += [("bound |H|(1 - lambda)^t", *(fmt(curve.value.printed[t], 3) for t in steps)),
                      ("bound C_0(1 - lambda)^t", *(fmt(curve.value.proved[t], 3) for t in steps))]
         blocks.append(Table(("P[h_t != h*] [95% Wilson]", *(f"t = {t}" for t in steps)), rows,
