@@ -16,14 +16,15 @@ from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
-from .exact import Instance, coherence_exact, map_is_wrong, scores, weighted_prediction
+from .exact import Instance, coherence_exact, error_probability, map_is_wrong, run_distribution, scores, \
+    weighted_prediction
 from .instances import noise_values, random_betas, random_prior, random_signs
 from .result import CheckResult, verdict_of
 from .search import Clock
-from .theorem2 import bounds_at, error_curve, rate
+from .theorem2 import bounds_at, rate
 from .witness import evaluator, make_witness
 
-__all__ = ["check", "STATEMENT", "REPAIRED", "readings"]
+__all__ = ["check", "STATEMENT", "REPAIRED", "readings", "two_readings"]
 
 STATEMENT = ("Corollary 2: if betahat > alpha in update (6), Algorithm 2 has P[h_t != h*] <= |H| (1 - lambda)^t, "
              "lambda = eps (1 - c*)/2, for all t such that W(p_t, [x]_i) <= c* for some X_i.")
@@ -38,12 +39,21 @@ def _low(inst, c_star):
 
 
 def readings(inst, c_star, T, clock=None):
-    """``{reading: [P[event_t] for t]}`` for the two events, exact DP (floats or Fractions per ``inst``)."""
+    """``{reading: [P[event_t] for t]}`` for the two events, from one exact DP (floats or Fractions per ``inst``)."""
     low = _low(inst, c_star)
     wrong = lambda p: map_is_wrong(p, inst.true, inst.tol)  # noqa: E731
-    at_t = error_curve(inst, "alg2", c_star, T, event=lambda p, s, ok: wrong(p) and low(p), clock=clock)
-    every = error_curve(inst, "alg2", c_star, T, event=lambda p, s, ok: wrong(p) and ok, track=low, clock=clock)
-    return {"at t": at_t, "every step": every}
+    return two_readings(inst, "alg2", c_star, None, T, wrong, low, clock)
+
+
+def two_readings(inst, rule, c_star, c_hat, T, wrong, low, clock=None):
+    """P[wrong(p_t) and low(p_t)] ("at t") and P[wrong(p_t) and low(p_tau) for all tau < t] ("every step")."""
+    out = {"at t": [], "every step": []}
+    for dist in run_distribution(inst, rule, T, c_star=c_star, c_hat=c_hat, track=low):
+        out["at t"].append(error_probability(inst, dist, lambda p, s, ok: wrong(p) and low(p)))
+        out["every step"].append(error_probability(inst, dist, lambda p, s, ok: wrong(p) and ok))
+        if clock is not None and clock.expired():
+            break
+    return out
 
 
 @evaluator("corollary2")

@@ -19,7 +19,8 @@ from .exact import Instance, coherence_exact, scores, weighted_prediction
 from .instances import noise_values, random_betas, random_prior, random_signs
 from .result import CheckResult, verdict_of
 from .search import Clock
-from .theorem2 import bounds_at, error_curve, horizon, rate
+from .corollary2 import two_readings
+from .theorem2 import bounds_at, horizon, rate
 from .theorem3 import C_HATS, wrong_in_predicted
 from .witness import evaluator, make_witness
 
@@ -34,10 +35,7 @@ REPAIRED = ("With Assumption 1 and |A| = 2 (update (10) is then (6)), chat > c*,
 def _events(inst, c_star, c_hat, T, clock=None):
     low = lambda p: min(weighted_prediction(scores(inst, p))) <= c_star + inst.tol  # noqa: E731
     wrong = lambda p: any(wrong_in_predicted(inst, p, i, c_hat) for i in range(inst.N))  # noqa: E731
-    at_t = error_curve(inst, "alg3", c_star, T, c_hat=c_hat, event=lambda p, s, ok: wrong(p) and low(p), clock=clock)
-    every = error_curve(inst, "alg3", c_star, T, c_hat=c_hat, event=lambda p, s, ok: wrong(p) and ok, track=low,
-                        clock=clock)
-    return {"at t": at_t, "every step": every}
+    return two_readings(inst, "alg3", c_star, c_hat, T, wrong, low, clock)
 
 
 @evaluator("corollary3")

@@ -17,11 +17,13 @@ action is optimal the answer is uniform).
 """
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from fractions import Fraction
 
 import numpy as np
 from scipy.optimize import linprog
 
+from gbs_theory._validation import fail
 from gbs_theory.errors import SolverError
 
 __all__ = ["Instance", "FLOAT_TOL", "scores", "weighted_prediction", "predicted_sets", "answer_probs",
@@ -110,13 +112,6 @@ class Instance:
         return cls(signs=tuple(tuple(tuple(int(v) for v in row) for row in h) for h in d["signs"]),
                    prior=tuple(Fraction(v) for v in d["prior"]), true=int(d["true"]), model=d["model"],
                    **{n: Fraction(d[n]) for n in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")})
-
-    @classmethod
-    def from_arrays(cls, signs, prior, true, noise, model="per_action"):
-        """From an int array (K, N, A), a prior, ``true`` and ``(gamma*, beta*, gammahat, betahat)``."""
-        s = tuple(tuple(tuple(int(v) for v in row) for row in h) for h in np.asarray(signs))
-        return cls(signs=s, prior=tuple(prior), true=int(true), gamma_star=noise[0], beta_star=noise[1],
-                   gamma_hat=noise[2], beta_hat=noise[3], model=model)
 
 
 def scores(inst, p):
@@ -221,6 +216,8 @@ def query_options(inst, p, rule, c_star=None, c_hat=None, counts=None):
     list of tuples ((cell, prob), ...)
         An empty list when Algorithm 3 stops (``c_t >= c_hat``).
     """
+    if rule not in RULES:
+        fail("rule", "query_options", f"be one of {RULES}", repr(rule))
     tol = inst.tol
     f = scores(inst, p)
     w = weighted_prediction(f)
@@ -243,8 +240,9 @@ def _agree(inst, i, a):
     return tuple(int(inst.signs[k][i][a] > 0) for k in range(inst.K))
 
 
+@lru_cache(maxsize=1 << 18)
 def belief_of(inst, key):
-    """Posterior with agreement counts ``key`` (update (6)/(10) with constant noise)."""
+    """Posterior with agreement counts ``key`` (update (6)/(10) with constant noise); cached."""
     r = inst.gamma_hat / inst.beta_hat
     w = [inst.prior[k] * r ** n for k, n in enumerate(key)]
     z = sum(w)

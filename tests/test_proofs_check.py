@@ -176,7 +176,9 @@ def test_cli_writes_verdicts_and_exits_zero(tmp_path, capsys):
     (lambda: make_witness("no_such_kind", "", {}), "The 'kind' parameter of proofs_check.witness must be one of"),
     (lambda: CheckResult("x", "x", "s", None, "maybe", 0, None, None, "e"),
      "The 'verdict' parameter of CheckResult must be one of"),
-], ids=["unknown-witness-kind", "unknown-verdict"])
+    (lambda: query_options(one_cell(F(1, 10), F(1, 5)), (F(1, 2), F(1, 2)), "alg4"),
+     r"The 'rule' parameter of query_options must be one of \('alg1_printed'"),
+], ids=["unknown-witness-kind", "unknown-verdict", "unknown-rule"])
 def test_bad_inputs(call, message):
     with pytest.raises(ValueError, match=message):
         call()
