@@ -40,8 +40,10 @@ Clarabel's iteration limit as ``USER_LIMIT``, a status it counts as "solution pr
 """
 
 import numbers
+import os
 import time
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -168,7 +170,7 @@ class CoherenceResult:
 
 
 def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle",
-              batch=25, max_rounds=10_000, solver_options=None):
+              batch=50, max_rounds=10_000, solver_options=None, n_jobs=None):
     """The coherence ``c* = max_a c_a`` of ``(X, H)``, each ``c_a`` a certified game value.
 
     Parameters
@@ -185,12 +187,15 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
         Remove duplicate and dominated rows and columns before solving.
     method : {"oracle", "direct"}, default "oracle"
         Double oracle (row and column generation) or one LP on the (reduced) game.
-    batch : int, default 25
+    batch : int, default 50
         Rows and columns added per round of the double oracle.
     max_rounds : int, default 10000
         Limit on the rounds of the double oracle.
     solver_options : dict, optional
         Passed to ``cvxpy.Problem.solve`` (e.g. Clarabel's ``max_iter``, ``tol_gap_abs``).
+    n_jobs : int or None, default None
+        Threads solving the A games at once (``None``: one per core, at most A). Clarabel
+        and numpy release the GIL; the result does not depend on ``n_jobs``.
 
     Returns
     -------
@@ -214,8 +219,12 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
     owner = "coherence"
     _check_space(hs, owner)
     options = _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options)
+    if n_jobs is None:
+        n_jobs = min(hs.n_actions, os.cpu_count() or 1)
+    n_jobs = check_scalar(n_jobs, "n_jobs", owner, kind=numbers.Integral, low=1)
     start = time.perf_counter()
-    games = tuple(_solve(hs.signs[:, :, a], **options) for a in range(hs.n_actions))
+    with ThreadPoolExecutor(max_workers=n_jobs) as pool:
+        games = tuple(pool.map(lambda a: _solve(hs.signs[:, :, a], **options), range(hs.n_actions)))
     lower = np.array([g.lower for g in games])
     upper = np.array([g.upper for g in games])
     per_action = np.array([g.value for g in games])
@@ -224,7 +233,7 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
                            gap=float((upper - lower).max()), games=games, wall_time=time.perf_counter() - start)
 
 
-def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=25,
+def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=50,
                     max_rounds=10_000, solver_options=None):
     """Nowak's (2011) coherence ``min_mu max_h |sum_i h([x]_i) mu(X_i)|``, for two actions.
 
@@ -268,7 +277,7 @@ def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=
     return _solve(np.concatenate([hs.signs[:, :, 1], hs.signs[:, :, 0]]), **options)
 
 
-def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=25,
+def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=50,
                max_rounds=10_000, solver_options=None):
     """Solve and certify the zero-sum game with the +-1 payoff matrix ``payoff`` (R, C).
 
@@ -287,7 +296,8 @@ def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=T
         As in :func:`coherence`.
     """
     G = _check_payoff(payoff, "solve_game")
-    options = _check_options("solve_game", solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options)
+    options = _check_options("solve_game", solver, gap_tol, exact, reduce, method, batch, max_rounds,
+                             solver_options)
     return _solve(G, **options)
 
 
@@ -297,7 +307,7 @@ def _solve(G, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_
     if shortcut is not None:
         mu, q, name = shortcut
         return _certify(G, mu, q, name, "exact", (R, C), 0, 0.0, gap_tol, exact)
-    rows, cols = reduce_game(G) if reduce else (np.arange(R), np.arange(C))
+    rows, cols = _reduce(G) if reduce else (np.arange(R), np.arange(C))
     sub = G[np.ix_(rows, cols)]
     lp = _LP(solver, solver_options or {})
     if method == "direct":
@@ -328,7 +338,10 @@ def reduce_game(payoff):
         equals the value on ``payoff``, and optimal strategies of the reduced game,
         padded with zeros, are optimal for the whole game.
     """
-    G = _check_payoff(payoff, "reduce_game")
+    return _reduce(_check_payoff(payoff, "reduce_game"))
+
+
+def _reduce(G):
     rows, cols = np.arange(G.shape[0]), np.arange(G.shape[1])
     while True:
         sub = G[np.ix_(rows, cols)]

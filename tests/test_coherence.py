@@ -174,6 +174,13 @@ def test_certificate_wider_than_tolerance_raises():
         solve_game(G, gap_tol=1e-300)
 
 
+@given(small_spaces)
+def test_threads_do_not_change_the_result(hs):
+    one, two = coherence(hs, n_jobs=1), coherence(hs, n_jobs=2)
+    np.testing.assert_array_equal(one.per_action, two.per_action)
+    np.testing.assert_array_equal(one.mu, two.mu)
+
+
 def test_other_solver():
     G = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
     assert solve_game(G, solver="HIGHS").value == pytest.approx(1 / 3, abs=1e-8)
@@ -198,6 +205,8 @@ BAD_CALLS = [
                  "satisfy 1 <= batch; got 0 instead.", id="batch"),
     pytest.param(lambda: coherence(CHAIN, solver_options=[1]), InvalidInputError, "The 'solver_options' parameter "
                  "of coherence must be a dict or None; got an object of type list instead.", id="solver-options"),
+    pytest.param(lambda: coherence(CHAIN, n_jobs=0), InvalidInputError, "The 'n_jobs' parameter of coherence must "
+                 "satisfy 1 <= n_jobs; got 0 instead.", id="n-jobs"),
     pytest.param(lambda: nowak_coherence(THREE), InvalidInputError, "The 'hs' parameter of nowak_coherence must "
                  "have exactly two actions (Nowak's binary hypotheses); got 3 actions instead.", id="nowak-actions"),
     pytest.param(lambda: nowak_coherence(TIES), AssumptionViolationError, "The 'hs' parameter of nowak_coherence "
