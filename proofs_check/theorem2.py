@@ -23,7 +23,7 @@ from gbs_theory._rng import as_generator
 from . import library
 from .exact import Instance, coherence_exact, epsilon_closed_form, error_probability, neighborliness, \
     one_step_ratio, query_options, run_distribution
-from .instances import noise_values, random_prior, random_signs, to_noise
+from .instances import noise_values, random_prior, random_signs, to_noise, to_space
 from .result import CheckResult, verdict_of
 from .search import Clock
 from .witness import evaluator, make_witness
@@ -218,6 +218,17 @@ def chain_empirics(n_states=4, horizon_=40, beta_star=Fraction(1, 10), beta_hat=
     return out
 
 
+def _library_query_mismatch(inst, c_star, rule, draws=4):
+    """Draws of the library's ``GBS(version=1)`` at ``p_0`` outside the cells Algorithm 1 may query (exact ties)."""
+    from gbs_theory.belief import Belief
+    from gbs_theory.strategies.gbs import GBS
+
+    allowed = {i for option in query_options(inst, inst.prior, rule, c_star=c_star) for i, _ in option}
+    gbs = GBS(version=1, threshold="c_t" if rule == "alg1_printed" else "c_star", c_star=float(c_star))
+    belief = Belief(to_space(inst.signs, inst.prior), [float(v) for v in inst.prior])
+    return sum(gbs.select(belief, rng=r).index not in allowed for r in range(draws))
+
+
 def _library_bound_deviation(bounds, inst, c_star):
     """|library - exact| for eps, lambda and both bounds at t = 0..5."""
     noise = to_noise(inst)
@@ -243,7 +254,8 @@ def check(rng=None, budget=60.0, step_share=0.35):
     clock = Clock(budget)
     curves, step, cor1 = _Worst(), _Worst(), _Worst()
     tried = rejected = beliefs = 0
-    lib_dev = 0.0
+    lib_dev, lib_queries, lib_mismatch = 0.0, 0, 0
+    strategies = library.module("strategies")
     chain = chain_empirics(clock=Clock(0.15 * budget))
     step_clock = Clock(step_share * budget)
     while tried < 3 or not clock.expired():
@@ -264,13 +276,19 @@ def check(rng=None, budget=60.0, step_share=0.35):
                 for rule in RULES:
                     step.add((rule, "per-step"), per_step_margin(b.as_float(), rule, float(c_star), float(lam)),
                              (b, c_star), cost=_size(b))
+                    if strategies is not None and lib_queries < 400:
+                        lib_queries += 4
+                        lib_mismatch += _library_query_mismatch(b, c_star, rule)
         else:
             _curves(inst, c_star, lam, curves, cor1, RULES, clock)
     witnesses = _witnesses(curves, step, cor1)
     table = curves.table()
     printed_ok = not any(w.startswith("bound|alg1_printed|printed") for w in witnesses)
     repaired_ok = not any(w.startswith("bound|alg1_repaired|proved") for w in witnesses)
-    evidence = _evidence(tried, rejected, beliefs, table, step.table(), witnesses, bounds, lib_dev) + _chain_text(chain)
+    evidence = (_evidence(tried, rejected, beliefs, table, step.table(), witnesses, bounds, lib_dev) + _chain_text(chain)
+                + (f" The library's GBS(version=1) chose a cell outside Algorithm 1's admissible queries (exact ties) "
+                   f"in {lib_mismatch} of {lib_queries} draws." if strategies is not None
+                   else " " + library.missing_note("strategies")))
     return CheckResult(id="theorem2", title="Theorem 2 (rate (8))", statement=STATEMENT, repaired=REPAIRED,
                        verdict=verdict_of(printed_ok, repaired_ok), instances=tried,
                        worst_margin=min((v["worst_margin"] for k, v in table.items() if "printed bound" in k),
@@ -280,6 +298,7 @@ def check(rng=None, budget=60.0, step_share=0.35):
                        evidence=evidence, witnesses=tuple(witnesses.values()),
                        details={"curves": table, "per_step": step.table(), "beliefs": beliefs, "chain": chain, "corollary1": cor1.table(),
                                 "witness_keys": list(witnesses), "library_max_deviation": lib_dev,
+                                "library_query_mismatches": lib_mismatch, "library_queries": lib_queries,
                                 "library_checked": bounds is not None})
 
 
