@@ -34,7 +34,7 @@ from .hypotheses import HypothesisSpace
 from .noise import NoiseModel
 
 __all__ = ["Belief", "Beliefs", "TIE_ATOL", "membership_matrix", "action_mass", "weighted_prediction",
-           "predicted_actions"]
+           "predicted_actions", "distinct_rows"]
 
 TIE_ATOL = 1e-5
 """Default tolerance of the ties in ``A*`` and in ``argmin W``: values within it are equal.
@@ -93,13 +93,25 @@ def action_mass(hs, probabilities, dtype=np.float32):
     M = membership_matrix(hs, dtype)
     scale = 2.0 ** np.finfo(dtype).nmant
     q = (np.rint(np.asarray(probabilities, dtype=np.float64) * scale) / scale).astype(dtype)
+    q, rows = distinct_rows(q)
     live = (q > 0).any(axis=0)
-    n_live = int(live.sum())
-    if n_live < _DENSE_FRACTION * K:
+    if int(live.sum()) < _DENSE_FRACTION * K:
         delta = q[:, live] @ M[live]
     else:
         delta = q @ M
-    return delta.reshape(-1, A, N).transpose(0, 2, 1)
+    return delta[rows].reshape(-1, A, N).transpose(0, 2, 1)
+
+
+def distinct_rows(a):
+    """The distinct rows of ``a`` (T, K) and, for each row, its index among them.
+
+    Trials with the same history have bit-identical posteriors (all of them at the prior,
+    at step 0); computing once per distinct row is exact and saves the costly first steps.
+    """
+    if a.shape[0] <= 1:
+        return a, np.arange(a.shape[0])
+    distinct, rows = np.unique(a, axis=0, return_inverse=True)
+    return distinct, rows.ravel()
 
 
 def weighted_prediction(delta):

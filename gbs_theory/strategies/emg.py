@@ -35,7 +35,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._validation import check_scalar, fail
-from ..belief import TIE_ATOL, membership_matrix
+from ..belief import TIE_ATOL, distinct_rows, membership_matrix
 from ..mdp import FiniteMDP
 from ..noise import NoiseModel
 from ..solve import as_state_action_rewards, q_values
@@ -145,11 +145,14 @@ class EMG(QueryStrategy):
         return Queries(cells.astype(np.int64), np.zeros(cells.shape, dtype=bool))
 
     def gains(self, beliefs):
-        """``EMG(i)`` for every row and cell, shape (T, N)."""
-        hs, mdp = beliefs.hs, self.mdp
-        T, K = beliefs.log_probabilities.shape
+        """``EMG(i)`` for every row and cell, shape (T, N); computed once per distinct row."""
+        distinct, rows = distinct_rows(beliefs.log_probabilities)
+        return self._gains(beliefs.hs, np.exp(distinct))[rows]
+
+    def _gains(self, hs, p):
+        mdp = self.mdp
+        T, K = p.shape
         N, A, X = hs.n_cells, hs.n_actions, mdp.n_states
-        p = beliefs.probabilities
         R = self.rewards.reshape(K, -1)
         M = membership_matrix(hs, np.float64)
         gh = np.broadcast_to(np.asarray(self.noise.gamma_hat, dtype=float), (N,))
