@@ -247,3 +247,14 @@ def test_policy_values_solve_the_bellman_equation(seed):
         for p, pi in enumerate(pis):
             v = V[:, p]
             np.testing.assert_allclose(v, R[:, np.arange(X), pi] + 0.9 * v @ Pd[pi, np.arange(X)].T, atol=1e-9)
+
+
+def test_gbs_v1_repaired_computes_c_star_when_not_given():
+    from gbs_theory.coherence import coherence
+
+    c_star = coherence(PAIR_SPACE).c_star
+    lazy, given_ = GBS(version=1, threshold="c_star"), GBS(version=1, threshold="c_star", c_star=c_star)
+    b = Belief(PAIR_SPACE)
+    assert [lazy.select(b, s) for s in range(20)] == [given_.select(b, s) for s in range(20)]
+    # the pair (0, 1) qualifies exactly when both W = (0.2, 0.0) exceed c*
+    assert (lazy.select(b, 0).index != 2) == (c_star < 0.0 - lazy.atol)
