@@ -2,7 +2,8 @@
 
 Every notebook is executed with nbclient in a fresh ``python3`` kernel, from the
 ``notebooks/`` directory (so relative paths work), with a timeout per cell; any cell that
-raises fails its test. The notebooks are stored without outputs, ``notebooks/README.md``
+raises fails its test. These runs are marked ``slow`` (about a minute for all six on two
+cores); they run by default, ``-m "not slow"`` skips them. The notebooks are stored without outputs, ``notebooks/README.md``
 lists them, and each ends with its exercises: those checks run on the stored files.
 """
 
@@ -27,6 +28,7 @@ def test_notebooks_exist():
     assert NOTEBOOKS, f"no notebook found in {NOTEBOOKS_DIR}"
 
 
+@pytest.mark.slow  # about 10-20 s per notebook, most of it starting the kernel and importing the library
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_runs_from_a_clean_kernel(path):
     nb = _read(path)
