@@ -7,7 +7,8 @@ is read at t only (as printed, constant ``|H|``) and at every step before t (con
 expert, ``beta* < betahat < 1/2``, c* < 1 certified, ``chat`` in
 :data:`~proofs_check.theorem3.C_HATS`. The repaired form is tested where the proof's
 ingredients hold: Assumption 1 with two actions (so that (10) is (6) and Lemma 2 holds)
-and ``chat > c*`` (so that a stopped run no longer meets the condition).
+and ``chat > c*`` (so that a stopped run no longer meets the condition). Half the printed
+draws take ``chat <= c*``, which the corollary allows and where a wrong stop persists.
 """
 
 import math
@@ -15,11 +16,12 @@ from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
-from .exact import Instance, coherence_exact, scores, weighted_prediction
+from .exact import Instance, belief_of, coherence_exact, run_distribution, scores, weighted_prediction
 from .instances import noise_values, random_betas, random_prior, random_signs
 from .result import CheckResult, verdict_of
-from .search import Clock
 from .corollary2 import two_readings
+from .search import Clock
+from .structure import has_constant_action
 from .theorem2 import bounds_at, horizon, rate
 from .theorem3 import C_HATS, wrong_in_predicted
 from .witness import evaluator, make_witness
@@ -49,12 +51,75 @@ def _evaluate(data):
     return P, printed if const == "|H|" else proved, "<="
 
 
+def frozen_wrong_low(inst, c_star, c_hat, tau):
+    """``q = P[stopped by tau, some a in A_chat not optimal, min W <= c*]`` (exact DP to ``tau``).
+
+    A stopped run never changes, so ``P[event at t] >= q`` for every ``t >= tau`` while the
+    bound ``|H| (1 - lambda)^t`` tends to 0: ``q > 0`` refutes the printed corollary.
+    """
+    *_, dist = run_distribution(inst, "alg3", tau, c_hat=c_hat)
+    total = 0
+    for (key, stopped, _), mass in dist.items():
+        p = belief_of(inst, key)
+        if stopped and min(weighted_prediction(scores(inst, p))) <= c_star + inst.tol and \
+                any(wrong_in_predicted(inst, p, i, c_hat) for i in range(inst.N)):
+            total += mass
+    return total
+
+
+def crossing_time(inst, lam, q):
+    """The first t with ``|H| (1 - lambda)^t < q``."""
+    return max(0, math.floor(math.log(inst.K / float(q)) / -math.log1p(-float(lam)))) + 1
+
+
+@evaluator("corollary3_frozen")
+def _evaluate_frozen(data):
+    """``q`` (a lower bound of the event's probability at every ``t >= tau``) against ``|H| (1 - lambda)^t``."""
+    inst = Instance.from_json(data)
+    c_star, c_hat = Fraction(data["c_star"]), Fraction(data["c_hat"])
+    _, lam = rate(inst, c_star, "corollary3")
+    return frozen_wrong_low(inst, c_star, c_hat, data["tau"]), bounds_at(inst, lam, data["t"])[0], "<="
+
+
+def _frozen_search(rng, seconds, tau=4):
+    """Printed setting: instances whose wrong stops persist while the condition holds."""
+    clock = Clock(seconds)
+    tried, found, best = 0, 0, None
+    while tried < 2 or not clock.expired():
+        sampled = _sample(rng, False, ("uniform", "random", "skewed", "tied")[tried % 4])
+        if sampled is None:
+            continue
+        inst, c_star, c_hat = sampled
+        tried += 1
+        q = frozen_wrong_low(inst.as_float(), float(c_star), float(c_hat), tau)
+        if q > 1e-9:
+            found += 1
+            cost = (inst.K * inst.N * inst.A, -q)
+            if best is None or cost < best[0]:
+                best = (cost, inst, c_star, c_hat)
+    if best is None:
+        return tried, found, None
+    _, inst, c_star, c_hat = best
+    _, lam = rate(inst, c_star, "corollary3")
+    q = frozen_wrong_low(inst, c_star, c_hat, tau)
+    t = max(tau, crossing_time(inst, lam, q))
+    return tried, found, make_witness(
+        "corollary3_frozen", f"Algorithm 3 (chat = {c_hat} <= c* = {c_star}) stops by t = {tau} with a non-optimal "
+        f"action in A_chat and min W <= c* with probability q; the run stays stopped, so at t = {t} the event still "
+        f"has probability >= q > |H|(1 - lambda)^t", {**inst.to_json(), "c_star": str(c_star), "c_hat": str(c_hat),
+                                                      "tau": tau, "t": t})
+
+
 def _sample(rng, repaired, kind):
     signs = random_signs(rng, K=(2, 3), N=(1, 3), A=(2, 2) if repaired else (2, 3), assumption1=repaired)
+    if has_constant_action(signs):  # c* = 1 (claim 9): lambda = 0
+        return None
     lo, hi = coherence_exact(signs)[1]
     if lo != hi or hi >= 1:
         return None
-    c_hats = [c for c in C_HATS if c > hi] if repaired else list(C_HATS)
+    # in the printed setting, half the draws take chat <= c*, where a stopped run still meets the condition
+    c_hats = [c for c in C_HATS if c > hi] if repaired else \
+        ([c for c in C_HATS if c <= hi] or list(C_HATS)) if rng.integers(2) else list(C_HATS)
     if not c_hats:
         return None
     m, true = len(signs[0][0]), int(rng.integers(len(signs)))
@@ -96,11 +161,17 @@ def _run(rng, seconds, repaired, readings):
 def check(rng=None, budget=12.0):
     """Exact DP of Algorithm 3 in the printed setting and in the repaired one."""
     rng = as_generator(rng)
-    tried, worst, witnesses = _run(rng, 0.5 * budget, False, ("at t, |H|", "every step, C_0"))
-    r_tried, r_worst, r_witnesses = _run(rng, 0.5 * budget, True, ("every step, C_0",))
-    printed_ok = "at t, |H|" not in witnesses
+    f_tried, f_found, frozen = _frozen_search(rng, 0.2 * budget)
+    tried, worst, witnesses = _run(rng, 0.4 * budget, False, ("at t, |H|", "every step, C_0"))
+    if frozen is not None and not frozen.holds:
+        witnesses["frozen wrong stop"] = frozen
+    r_tried, r_worst, r_witnesses = _run(rng, 0.4 * budget, True, ("every step, C_0",))
+    printed_ok = "at t, |H|" not in witnesses and "frozen wrong stop" not in witnesses
     repaired_ok = not r_witnesses
-    evidence = (f"Exact DP of Algorithm 3 until the bounds fall below 1/4 (at most 40 steps). Printed setting ({tried} instances, several optimal "
+    evidence = (f"Frozen wrong stops: {f_found}/{f_tried} random instances of the printed setting stop by t = 4 "
+                f"with a non-optimal action in A_chat while min W <= c*, with probability q > 0 that no later step "
+                f"changes, so the printed bound (which tends to 0) fails from some t on. Exact DP of Algorithm 3 until "
+                f"the bounds fall below 1/4 (at most 40 steps). Printed setting ({tried} instances, several optimal "
                 f"actions allowed, m = 2..3): worst margin of the printed reading {worst['at t, |H|']:.3g}, of the "
                 f"every-step C_0 reading {worst['every step, C_0']:.3g}; violated readings: "
                 f"{', '.join(witnesses) or 'none'}. Repaired setting ({r_tried} instances, Assumption 1, |A| = 2, "

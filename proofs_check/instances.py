@@ -38,8 +38,15 @@ DENOMINATOR = 60
 
 
 def canonical_signs(signs):
-    """The merged table of ``HypothesisSpace.from_signs`` as nested tuples, shape (K, N, A)."""
-    return tuple(tuple(tuple(int(v) for v in row) for row in h) for h in HypothesisSpace.from_signs(signs).signs)
+    """The table merged as :meth:`HypothesisSpace.from_signs` merges it, as nested tuples (K, N, A).
+
+    Identical hypotheses are merged, then identical cells, both in order of first
+    appearance (the library's order; a test checks the two agree). Written out here
+    because the search builds many thousands of tiny tables.
+    """
+    rows = list(dict.fromkeys(tuple(tuple(int(v) for v in row) for row in h) for h in np.asarray(signs)))
+    cells = list(dict.fromkeys(tuple(h[x] for h in rows) for x in range(len(rows[0]))))
+    return tuple(tuple(cell[k] for cell in cells) for k in range(len(rows)))
 
 
 def random_signs(rng, *, K=(2, 5), N=(2, 4), A=(2, 3), assumption1=True):

@@ -8,16 +8,19 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gbs_theory.errors import InvalidInputError
+from gbs_theory.hypotheses import HypothesisSpace
 from proofs_check import cli, lemma2
 from proofs_check.eq9 import expected_eta, identity_side
 from proofs_check.exact import (Instance, coherence_exact, error_probability, expected_next, game_value,
                                 neighborliness, nowak_exact, odds, one_step_ratio, query_options, run_distribution)
-from proofs_check.instances import instances
+from proofs_check.instances import canonical_signs, instances
 from proofs_check.lemma1 import lemma1_margin
 from proofs_check.registry import IDS, SEARCHES, run_checks
 from proofs_check.result import VERDICTS, CheckResult
 from proofs_check.theorem2 import per_step_margin, rate
 from proofs_check.witness import load_witness, make_witness, replay, save_witness
+
+from .strategies import sign_tables
 
 F = Fraction
 ONE_CELL = (((1, -1),), ((-1, 1),))
@@ -192,3 +195,9 @@ def test_unknown_kind_is_our_error():
 def test_cli_rejects_unknown_id():
     with pytest.raises(SystemExit):
         cli.main(["--only", "lemma9"])
+
+
+@given(sign_tables(max_hypotheses=5, max_states=5, max_actions=3))
+def test_canonical_signs_merge_like_the_library(signs):
+    assert canonical_signs(signs) == tuple(tuple(tuple(int(v) for v in row) for row in h)
+                                           for h in HypothesisSpace.from_signs(signs).signs)
