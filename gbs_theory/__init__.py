@@ -10,8 +10,9 @@ MDP (:mod:`.mdp`) -> optimal action sets (:mod:`.solve`) -> hypothesis space and
 
 from . import domains
 from .belief import Belief, Beliefs
-from .bounds import (conditions, epsilon, epsilon_printed, expected_eta, rate_lambda, sample_complexity,
-                     theorem2_bound)
+from .bounds import (ConditionsReport, SampleComplexity, Theorem2Bound, conditions, epsilon, epsilon_printed,
+                     expected_eta, initial_odds, rate_lambda, sample_complexity, theorem2_bound)
+from .coherence import CoherenceResult, coherence, nowak_coherence
 from .errors import (AssumptionViolationError, AssumptionWarning, ConvergenceWarning, GBSError, GBSWarning,
                      InvalidInputError, SolverError)
 from .experiment import ExperimentResult, run_experiment
@@ -28,7 +29,8 @@ from .summary import summarize, wilson_interval
 __version__ = "0.1.0"
 
 __all__ = [
-    "AssumptionViolationError", "AssumptionWarning", "Belief", "Beliefs", "ConvergenceWarning", "EMG",
+    "AssumptionViolationError", "AssumptionWarning", "Belief", "Beliefs", "CoherenceResult", "ConditionsReport",
+    "ConvergenceWarning", "EMG", "SampleComplexity", "Theorem2Bound", "coherence", "initial_odds", "nowak_coherence",
     "ExperimentResult", "FiniteMDP", "GBS", "GBSError", "GBSWarning", "HypothesisSpace", "IQBC",
     "InvalidInputError", "NoiseModel", "NoisyExpert", "Problem", "RandomQueries", "RewardQueries", "SolverError",
     "bellman_residual", "conditions", "domains", "epsilon", "epsilon_printed", "expected_eta", "is_k_neighborly",
