@@ -5,13 +5,13 @@ import os
 import shutil
 import subprocess
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 import pytest
 from matplotlib.collections import PathCollection
 
 from gbs_theory.domains.chain import chain_world
+from gbs_theory.errors import InvalidInputError
 from gbs_theory.report import build_figures, build_report
 from gbs_theory.report.cache import Cache, cache_key
 from gbs_theory.report.document import Figure, Paragraph, Section, Table, fmt, unavailable
@@ -300,3 +300,32 @@ def test_figure3_times_every_learner_on_every_size(tmp_path):
     table = read_table(result.out / "data" / "fig3.csv")
     np.testing.assert_array_equal(table["dimension"], [50, 100, 250, 500, 500, 1000])
     assert all((table[name] > 0).all() for name in ("GBS-IRL", "IQBC", "EMG"))
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"domain": "nowhere"}, "The 'domain' parameter of build_report must be one of"),
+    ({"n_trials": 0}, "The 'n_trials' parameter of build_report must satisfy 1 <= n_trials; got 0 instead."),
+    ({"n_steps": 2.5}, "The 'n_steps' parameter of build_report must be a integer; got 2.5 instead."),
+    ({"seed": -1}, "The 'seed' parameter of build_report must satisfy 0 <= seed; got -1 instead."),
+    ({"delta": 1.0}, "The 'delta' parameter of build_report must satisfy 0.0 < delta < 1.0; got 1.0 instead."),
+    ({"verdict_budget": -1.0}, "The 'verdict_budget' parameter of build_report must satisfy 0.0 <= verdict_budget"),
+    ({"beta_hat": 1.5}, "The 'beta_hat' parameter of build_report must satisfy 0.0 <= beta_hat <= 1.0; got 1.5"),
+], ids=["domain", "n_trials", "n_steps", "seed", "delta", "verdict_budget", "beta_hat"])
+def test_build_report_rejects_bad_input(kwargs, message, tmp_path):
+    with pytest.raises(InvalidInputError) as exc:
+        build_report(**{"out": tmp_path, "cache_dir": tmp_path, "progress": False, **kwargs})
+    assert str(exc.value).startswith(message)
+    assert not (tmp_path / "report.html").exists()
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"n_trials": 0}, "The 'n_trials' parameter of build_figures must satisfy 1 <= n_trials; got 0 instead."),
+    ({"n_problems": 0}, "The 'n_problems' parameter of build_figures must satisfy 1 <= n_problems; got 0 instead."),
+    ({"n_steps": 0}, "The 'n_steps' parameter of build_figures must satisfy 1 <= n_steps; got 0 instead."),
+    ({"only": ["5"]}, "The 'only' parameter of build_figures must be a sequence of figure numbers among"),
+    ({"only": "1"}, "The 'only' parameter of build_figures must be a sequence of figure numbers among"),
+], ids=["n_trials", "n_problems", "n_steps", "only-unknown", "only-string"])
+def test_build_figures_rejects_bad_input(kwargs, message, tmp_path):
+    with pytest.raises(InvalidInputError) as exc:
+        build_figures(tmp_path, cache_dir=tmp_path, progress=False, **kwargs)
+    assert str(exc.value).startswith(message)

@@ -1,7 +1,7 @@
 """The content of a report, independent of its output format.
 
 A report is a list of :class:`Section`; each section holds blocks (paragraphs, tables,
-figures, preformatted text). :mod:`gbs_theory.report.render` turns the same document
+figures). :mod:`gbs_theory.report.render` turns the same document
 into a self-contained HTML page and a Markdown page, so the two always say the same.
 A section whose library module is not there yet is built by :func:`unavailable` and says
 so, instead of showing made-up numbers.
@@ -9,19 +9,12 @@ so, instead of showing made-up numbers.
 
 from dataclasses import dataclass, field
 
-__all__ = ["Paragraph", "Table", "Figure", "Preformatted", "Section", "unavailable", "fmt"]
+__all__ = ["Paragraph", "Table", "Figure", "Section", "unavailable", "fmt"]
 
 
 @dataclass(frozen=True)
 class Paragraph:
     """A paragraph of plain text (Markdown-style ``**bold**`` and ``code`` are kept as is)."""
-
-    text: str
-
-
-@dataclass(frozen=True)
-class Preformatted:
-    """Text shown verbatim in a fixed-width font."""
 
     text: str
 
@@ -82,7 +75,7 @@ class Section:
         Stable identifier (the HTML anchor and the test handle), e.g. ``"problem"``.
     title : str
     blocks : tuple
-        Paragraphs, tables, figures and preformatted texts, in order.
+        Paragraphs, tables and figures, in order.
     available : bool
         False when the library module this section formats does not exist yet.
     """

@@ -23,6 +23,7 @@ import dataclasses
 import datetime
 import importlib
 import json
+import numbers
 import platform
 import sys
 import time
@@ -32,8 +33,8 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
-from .._validation import check_scalar
-from ..domains import get_domain
+from .._validation import check_scalar, fail
+from ..domains import DOMAINS, get_domain
 from ..noise import NoiseModel
 from . import sections
 from .cache import Cache
@@ -183,7 +184,16 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
 
     out = Path(out if out is not None else domain)
     domain_params = dict(domain_params or {})
-    verdict_budget = check_scalar(verdict_budget, "verdict_budget", "build_report", low=0.0)
+    owner = "build_report"
+    if domain not in DOMAINS:
+        fail("domain", owner, f"be one of {sorted(DOMAINS)}", repr(domain))
+    n_trials = check_scalar(n_trials, "n_trials", owner, kind=numbers.Integral, low=1)
+    n_steps = check_scalar(n_steps, "n_steps", owner, kind=numbers.Integral, low=1)
+    seed = check_scalar(seed, "seed", owner, kind=numbers.Integral, low=0)
+    delta = check_scalar(delta, "delta", owner, low=0.0, high=1.0, low_inclusive=False, high_inclusive=False)
+    verdict_budget = check_scalar(verdict_budget, "verdict_budget", owner, low=0.0)
+    if not (beta_hat is None or beta_hat == "default"):
+        beta_hat = check_scalar(beta_hat, "beta_hat", owner, low=0.0, high=1.0)
     chosen_by_default = beta_hat == "default" and domain in REPORT_BETA_HAT
     if beta_hat == "default":
         beta_hat = REPORT_BETA_HAT.get(domain)

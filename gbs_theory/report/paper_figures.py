@@ -22,12 +22,14 @@ Choices the paper leaves open, fixed here and stated on the page:
 import dataclasses
 import datetime
 import json
+import numbers
 import time
 from pathlib import Path
 
 import numpy as np
 from tqdm.auto import tqdm
 
+from .._validation import check_scalar, fail
 from ..errors import InvalidInputError
 from .cache import Cache
 from .document import Paragraph, Section, Table, fmt
@@ -323,6 +325,15 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     """
     from .. import __version__
 
+    owner = "build_figures"
+    n_trials = check_scalar(n_trials, "n_trials", owner, kind=numbers.Integral, low=1)
+    n_problems = check_scalar(n_problems, "n_problems", owner, kind=numbers.Integral, low=1)
+    if n_steps is not None:
+        n_steps = check_scalar(n_steps, "n_steps", owner, kind=numbers.Integral, low=1)
+    seed = check_scalar(seed, "seed", owner, kind=numbers.Integral, low=0)
+    numbers_known = [f.number for f in PAPER_FIGURES]
+    if only is not None and (isinstance(only, str) or not set(map(str, only)) <= set(numbers_known)):
+        fail("only", owner, f"be a sequence of figure numbers among {numbers_known}", repr(only))
     out = Path(out)
     wanted = [f for f in PAPER_FIGURES if only is None or f.number in {str(o) for o in only}]
     cache = Cache(cache_dir, enabled=use_cache)

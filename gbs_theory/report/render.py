@@ -8,7 +8,7 @@ import base64
 import html
 import re
 
-from .document import Figure, Paragraph, Preformatted, Table
+from .document import Figure, Paragraph, Table
 
 __all__ = ["to_html", "to_markdown"]
 
@@ -19,7 +19,6 @@ table { border-collapse: collapse; margin: 1rem 0; font-size: .92rem; }
 th, td { border: 1px solid #ccc; padding: .25rem .6rem; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; } caption { caption-side: top; text-align: left; font-style: italic; padding: .3rem 0; }
 figure { margin: 1.5rem 0; } figure img { max-width: 100%; } figcaption { font-size: .92rem; color: #444; }
-pre { background: #f6f6f6; padding: .6rem; overflow-x: auto; }
 .unavailable { color: #8a4b00; background: #fff6e5; padding: .5rem; border-left: 4px solid #e0a030; }
 nav li { margin: .1rem 0; }
 """
@@ -35,8 +34,6 @@ def _block_html(block, available):
     if isinstance(block, Paragraph):
         cls = "" if available else ' class="unavailable"'
         return f"<p{cls}>{_inline_html(block.text)}</p>"
-    if isinstance(block, Preformatted):
-        return f"<pre>{html.escape(block.text, quote=False)}</pre>"
     if isinstance(block, Table):
         caption = f"<caption>{_inline_html(block.caption)}</caption>" if block.caption else ""
         head = "".join(f"<th>{_inline_html(h)}</th>" for h in block.header)
@@ -68,8 +65,6 @@ def _cell_md(text):
 def _block_md(block):
     if isinstance(block, Paragraph):
         return block.text
-    if isinstance(block, Preformatted):
-        return "```\n" + block.text.rstrip("\n") + "\n```"
     if isinstance(block, Table):
         lines = [f"*{block.caption}*", ""] if block.caption else []
         lines.append("| " + " | ".join(_cell_md(h) for h in block.header) + " |")
