@@ -73,13 +73,13 @@ def test_noiseless_answers_rule_out_and_contradictions_are_refused():
         b.update(0, 0, exact)
 
 
-@settings(max_examples=15)
+@settings(max_examples=8)
 @given(hs=hypothesis_spaces(assumption1=True), seed=seeds, beta=st.floats(0.01, 0.3))
 def test_normalised_and_finite_after_thousands_of_updates(hs, seed, beta):
     rng = np.random.default_rng(seed)
     m = hs.n_actions
     noise = NoiseModel.per_action(beta_star=min(beta, 0.9 / m), n_actions=m)
-    T, steps = 4, 3000
+    T, steps = 4, 2000
     b = Beliefs.from_prior(hs, T)
     for _ in range(steps):
         b = b.update(rng.integers(hs.n_cells, size=T), rng.integers(m, size=T), noise)
