@@ -17,8 +17,9 @@ Speed. :class:`Beliefs` holds ``T`` posteriors as rows of a ``(T, K)`` array, an
 ``(T, A, N)`` and the max over actions read contiguous memory). The product runs in
 ``dtype`` on the posteriors rounded to a grid on which it is exact (:func:`action_mass`):
 float32 halves the memory traffic of the large spaces (the driver's), and hypotheses
-that lost all their mass drop out of it; the posteriors themselves stay float64. :class:`Belief` is the one-trial
-value object: every method is the batched one with ``T = 1`` (in float64).
+that lost all their mass drop out of it; the posteriors themselves stay float64.
+:class:`Belief` is the one-trial value object: every method is the batched one with
+``T = 1`` (in float64).
 """
 
 import warnings
