@@ -121,13 +121,17 @@ def claim6(r):
     printed_step = keyed.get("per_step|alg1_printed")
     confirmed = printed_step is not None and "per_step|alg1_repaired" not in keyed
     eight = [k for k in keyed if k.startswith("bound|alg1_printed|proved")]
+    broken = {k: v for k, v in t2.details["curves"].items() if k.endswith("per-step rate fails")}
     evidence = (f"Exact one-step ratios at {t2.details['beliefs']} beliefs on spaces meeting Theorem 2's conditions: "
                 f"pair test as printed (W > c_t): {steps['alg1_printed|per-step']['float_violations']} beliefs with "
                 f"E[C_1 | F_0] > (1 - lambda) C_0 (witness recomputed in rationals); with W > c*: "
                 f"{steps['alg1_repaired|per-step']['float_violations']}. Inequality (8) itself, in its C_0 form, on "
                 f"the exact error curves of Algorithm 1 as printed: "
                 + (f"violated ({', '.join(eight)})." if eight else
-                   "never violated in these runs, so the broken per-step bound did not turn into a violation of (8)."))
+                   "never violated in these runs, so the broken per-step bound did not turn into a violation of (8).")
+                + " Curves started from the beliefs that break the per-step rate: "
+                + ("; ".join(f"{k}: {v['float_violations']}/{v['tried']} violations (worst margin "
+                             f"{v['worst_margin']:.3g})" for k, v in broken.items()) or "none computed") + ".")
     return _result("claim6", confirmed, evidence, (printed_step,) if printed_step else (), instances=t2.details["beliefs"])
 
 

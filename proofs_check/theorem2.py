@@ -39,6 +39,7 @@ RULES = ("alg1_printed", "alg1_repaired")
 MAX_HORIZON = 40
 PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
 BELIEFS_PER_SPACE = 30
+MAX_BROKEN = 6  # beliefs breaking the per-step rate whose exact error curve is then computed
 
 
 def rate(inst, c_star, statement="theorem2"):
@@ -159,9 +160,9 @@ def _size(inst):
     return inst.K * inst.N * inst.A
 
 
-def _curves(inst, c_star, lam, worst, cor1, rules, clock):
+def _curves(inst, c_star, lam, worst, cor1, rules, clock, kind=None):
     f = inst.as_float()
-    kind = "uniform prior" if len(set(inst.prior)) == 1 else "non-uniform prior"
+    kind = kind or ("uniform prior" if len(set(inst.prior)) == 1 else "non-uniform prior")
     for rule in rules:
         P = error_curve(f, rule, float(c_star), horizon(inst, lam), clock=clock)
         T = len(P) - 1
@@ -255,6 +256,7 @@ def check(rng=None, budget=60.0, step_share=0.35):
     curves, step, cor1 = _Worst(), _Worst(), _Worst()
     tried = rejected = beliefs = 0
     lib_dev, lib_queries, lib_mismatch = 0.0, 0, 0
+    broken = []
     strategies = library.module("strategies")
     chain = chain_empirics(clock=Clock(0.15 * budget))
     step_clock = Clock(step_share * budget)
@@ -274,13 +276,18 @@ def check(rng=None, budget=60.0, step_share=0.35):
                 beliefs += 1
                 b = inst.with_prior(p)
                 for rule in RULES:
-                    step.add((rule, "per-step"), per_step_margin(b.as_float(), rule, float(c_star), float(lam)),
-                             (b, c_star), cost=_size(b))
+                    margin = per_step_margin(b.as_float(), rule, float(c_star), float(lam))
+                    step.add((rule, "per-step"), margin, (b, c_star), cost=_size(b))
+                    if rule == "alg1_printed" and margin < -step.tol and len(broken) < MAX_BROKEN:
+                        broken.append((b, c_star, lam))
                     if strategies is not None and lib_queries < 400:
                         lib_queries += 4
                         lib_mismatch += _library_query_mismatch(b, c_star, rule)
         else:
             _curves(inst, c_star, lam, curves, cor1, RULES, clock)
+    # (8) itself from the beliefs where the per-step rate fails (claim 6): those beliefs as priors
+    for b, c_star, lam in broken:
+        _curves(b, c_star, lam, curves, cor1, RULES, None, kind="prior where the per-step rate fails")
     witnesses = _witnesses(curves, step, cor1)
     table = curves.table()
     printed_ok = not any(w.startswith("bound|alg1_printed|printed") for w in witnesses)
