@@ -530,9 +530,11 @@ def _double_oracle(G, lp, batch, max_rounds, gap_tol):
     Gf = G.astype(np.float64)
     in_rows = np.zeros(R, dtype=bool)
     in_cols = np.zeros(C, dtype=bool)
-    # Start from the row with the largest sum and its best-responding columns.
-    in_rows[np.argmax(Gf.sum(axis=1))] = True
-    in_cols[np.argsort(Gf[in_rows].ravel(), kind="stable")[:batch]] = True
+    # Start from the 4 * batch rows with the largest sums and the columns that best respond
+    # to the uniform mixture of them (fewer rounds than growing from a single row).
+    start = np.argsort(-Gf.sum(axis=1), kind="stable")[:4 * batch]
+    in_rows[start] = True
+    in_cols[np.argsort(Gf[start].mean(axis=0), kind="stable")[:batch]] = True
     margin = gap_tol / 4
     for _ in range(max_rounds):
         rows, cols = np.flatnonzero(in_rows), np.flatnonzero(in_cols)
