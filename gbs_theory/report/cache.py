@@ -73,10 +73,6 @@ class Cache:
         os.replace(tmp, path)
         return value
 
-    def record(self, kind, hit):
-        """Note the use of a result kept elsewhere (e.g. a resumable run in :meth:`directory`)."""
-        (self.hits if hit else self.misses).append(kind)
-
     def directory(self, kind, params):
         """A folder owned by ``(kind, params)``, e.g. for a run that writes and resumes its own results.
 

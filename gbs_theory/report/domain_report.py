@@ -198,7 +198,7 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
     if beta_hat == "default":
         beta_hat = REPORT_BETA_HAT.get(domain)
     cache = Cache(cache_dir, enabled=use_cache)
-    stage_names = ["problem", "structure", "bounds", "verdicts", "runs", "pages"]
+    stage_names = ["problem", "structure", "bounds", "verdicts", "runs", "figures", "pages"]
     stages = _Stages(stage_names, cache, progress)
     key = {"domain": domain, "domain_params": domain_params, "seed": seed}
     figures = {}
@@ -208,12 +208,13 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
         noise = _report_noise(problem, beta_hat)
         body = [sections.problem_section(problem, noise, _noise_note(noise, chosen_by_default))]
         structure = stages.run("structure", lambda: _structure(problem, cache, key))
-        body += _structure_sections(problem, structure, out, figures)
         bound_sections, bounds = stages.run("bounds", lambda: _bounds_sections(problem, noise, structure, delta))
-        body += bound_sections
-        body += stages.run("verdicts", lambda: [_verdicts_section(cache, seed, verdict_budget)])
-        body += stages.run("runs", lambda: _runs_sections(problem, noise, structure, bounds, cache, key, n_trials,
-                                                          n_steps, out, figures, progress))
+        verdicts = stages.run("verdicts", lambda: _verdicts_section(cache, seed, verdict_budget))
+        runs = stages.run("runs", lambda: _runs(problem, noise, structure["coherence"], cache, key, n_trials, n_steps,
+                                                progress))
+        body += stages.run("figures", lambda: [
+            *_structure_sections(problem, structure, out, figures), *bound_sections, verdicts,
+            *_runs_sections(problem, structure, bounds, runs, n_trials, n_steps, out, figures)])
         metadata = {
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "command": command or f"gbs-theory report --domain {domain}",
@@ -409,12 +410,18 @@ EXACT_LABEL = "GBS-IRL v1, exact model (betahat = beta*)"
 
 
 def _runs(problem, noise, coherence, cache, key, n_trials, n_steps, progress):
-    """Monte-Carlo runs of every learner (and of GBS v1 under the exact model), resumable from the cache."""
+    """Monte-Carlo runs of every learner (and of GBS v1 under the exact model), summarised and cached.
+
+    The runs write their trials under the cache as they finish (an interrupted report resumes
+    them); their summaries are cached too, so a second report reads them back directly.
+    """
     strategies, why = _optional("strategies", "GBS", "IQBC", "RandomQueries")
     if strategies is None:
         return Outcome(missing=why)
     learners = _learners(strategies, coherence)
-    params = {**key, "n_trials": n_trials, "n_steps": n_steps}
+    params = {**key, "n_trials": n_trials, "n_steps": n_steps, "learners": list(learners),
+              "noise": {f: np.asarray(getattr(noise, f)).tolist()
+                        for f in ("model", "gamma_star", "beta_star", "gamma_hat", "beta_hat")}}
 
     def run(mod):
         folder = cache.directory("runs", params)
@@ -426,14 +433,12 @@ def _runs(problem, noise, coherence, cache, key, n_trials, n_steps, progress):
                                        n_steps=n_steps, seed=key["seed"], noise=_exact(noise), directory=folder,
                                        progress=progress)
             summaries[EXACT_LABEL] = exact.summary(EXACT_LABEL)
-        cache.record("runs", hit=not any(result.n_computed.values()))
-        return {"summaries": summaries, "computed": sum(result.n_computed.values())}
+        return {"summaries": summaries}
 
-    return _attempt("experiment", ("run_experiment",), run)
+    return _attempt("experiment", ("run_experiment",), run, cache, "summaries", params)
 
 
-def _runs_sections(problem, noise, structure, bounds, cache, key, n_trials, n_steps, out, figures, progress):
-    runs = _runs(problem, noise, structure["coherence"], cache, key, n_trials, n_steps, progress)
+def _runs_sections(problem, structure, bounds, runs, n_trials, n_steps, out, figures):
     curve = None
     report_bound = bounds["report"]
     if not report_bound.missing:
