@@ -8,11 +8,13 @@ defaults (Clarabel, reduction, double oracle, one thread per core) and with one 
 then the naive method, the unreduced LP of one action solved directly by Clarabel, against
 the default method on the same matrix: on ``--baseline-cells`` cells drawn at random by
 default, on all cells with ``--full-baseline`` (minutes). Absolute times depend on the machine's
-load, printed first.
+load, printed first; the process CPU time (all threads) is printed beside the wall time,
+as it depends much less on the load.
 """
 
 import argparse
 import os
+import resource
 import time
 
 import numpy as np
@@ -30,6 +32,11 @@ def describe(res):
             f"reduced shapes {res.reduced_shapes.tolist()}")
 
 
+def cpu_time():
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--baseline-cells", type=int, default=3000, help="cells of the unreduced-LP comparison")
@@ -40,23 +47,25 @@ def main():
     for name, hs in spaces().items():
         print(f"\n== {name}: N = {hs.n_cells} cells, K = {hs.n_hypotheses} hypotheses, A = {hs.n_actions}")
         for n_jobs in (None, 1):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), cpu_time()
             res = coherence(hs, n_jobs=n_jobs)
             label = "threads = cores" if n_jobs is None else "1 thread"
-            print(f"coherence ({label}): {time.perf_counter() - t:6.2f} s; {describe(res)}")
+            print(f"coherence ({label}): wall {time.perf_counter() - t:6.2f} s, CPU {cpu_time() - c:6.2f} s; "
+                  f"{describe(res)}")
         a = int(np.argmax(res.per_action))
         n = hs.n_cells if args.full_baseline else min(args.baseline_cells, hs.n_cells)
         cells = np.sort(np.random.default_rng(0).choice(hs.n_cells, size=n, replace=False))
         M = hs.signs[:, cells, a]
-        t = time.perf_counter()
+        t, c = time.perf_counter(), cpu_time()
         fast = solve_game(M)
-        t_fast = time.perf_counter() - t
-        t = time.perf_counter()
+        t_fast, c_fast = time.perf_counter() - t, cpu_time() - c
+        t, c = time.perf_counter(), cpu_time()
         naive = solve_game(M, reduce=False, method="direct")
-        t_naive = time.perf_counter() - t
-        print(f"action {a}, {n} cells: unreduced direct LP {t_naive:7.2f} s (value {naive.value:+.8f}, "
-              f"{naive.method}); reduction + double oracle {t_fast:6.2f} s (value {fast.value:+.8f}, "
-              f"{fast.method}, reduced {fast.reduced_shape}, {fast.n_solves} LPs); ratio {t_naive / t_fast:5.1f}x")
+        t_naive, c_naive = time.perf_counter() - t, cpu_time() - c
+        print(f"action {a}, {n} cells: unreduced direct LP wall {t_naive:7.2f} s, CPU {c_naive:7.2f} s (value "
+              f"{naive.value:+.8f}, {naive.method}); reduction + double oracle wall {t_fast:6.2f} s, CPU "
+              f"{c_fast:6.2f} s (value {fast.value:+.8f}, {fast.method}, reduced {fast.reduced_shape}, "
+              f"{fast.n_solves} LPs); ratio {t_naive / t_fast:5.1f}x wall, {c_naive / c_fast:5.1f}x CPU")
 
 
 if __name__ == "__main__":

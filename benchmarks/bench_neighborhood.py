@@ -1,18 +1,21 @@
 """Benchmark: k-neighbour graphs (k = 1, 2) by multi-index hashing against an all-pairs scan.
 
-Run: ``python benchmarks/bench_neighborhood.py [--sample 300]``.
+Run: ``python benchmarks/bench_neighborhood.py [--sample 300] [--packed-sample 4000]``.
 
 Spaces: the driver domain (``gbs_theory.domains.driver.driver(rng=0)``, N = 16,875 cells,
 K = 500) and a synthetic space of the same number of states whose neighbouring cells look
 alike (threshold hypotheses on a 5 x 15 x 15 x 15 grid). The baseline is the all-pairs
 scan of the definition (numpy, one row of cells against all others at a time), run on a
-subsample of rows and extrapolated to the N (N - 1) / 2 pairs. The script also counts the
+subsample of rows and extrapolated to the N (N - 1) / 2 pairs; a stronger baseline is our
+compiled all-pairs scan on bit-packed rows (``method="all_pairs"``), run on a subsample of
+cells and extrapolated quadratically. The script also counts the
 candidate pairs that plain block hashing with k + 1 blocks would verify, the blow-up the
 cost model avoids. Absolute times depend on the machine's load, printed first.
 """
 
 import argparse
 import os
+import resource
 import time
 import tracemalloc
 
@@ -85,19 +88,26 @@ def block_candidates(hs, k):
     return total
 
 
+def cpu_time():
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def timed(fn):
+    """``(result, wall seconds, CPU seconds, peak traced bytes)`` of ``fn()``."""
     tracemalloc.start()
-    t = time.perf_counter()
+    t, c = time.perf_counter(), cpu_time()
     out = fn()
-    elapsed = time.perf_counter() - t
+    elapsed, cpu = time.perf_counter() - t, cpu_time() - c
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    return out, elapsed, peak
+    return out, elapsed, cpu, peak
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sample", type=int, default=300, help="rows of the all-pairs scan actually run")
+    parser.add_argument("--sample", type=int, default=300, help="rows of the numpy all-pairs scan actually run")
+    parser.add_argument("--packed-sample", type=int, default=4000, help="cells of the compiled all-pairs scan")
     args = parser.parse_args()
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     warm = lookalike_space(n_hypotheses=40, n_slots=4)
@@ -107,16 +117,23 @@ def main():
         N, K = hs.n_cells, hs.n_hypotheses
         print(f"\n== {name}: N = {N} cells, K = {K} hypotheses, A = {hs.n_actions}")
         rows = np.sort(rng.choice(N, size=min(args.sample, N), replace=False))
+        cells = np.sort(rng.choice(N, size=min(args.packed_sample, N), replace=False))
+        subspace = HypothesisSpace.from_optimal_sets(hs.optimal_sets()[:, cells, :])
         for k in (1, 2):
-            graph, t_fast, peak = timed(lambda: neighbor_graph(hs, k))
-            _, t_scan, _ = timed(lambda: all_pairs_scan(hs, k, rows))
+            graph, t_fast, c_fast, peak = timed(lambda: neighbor_graph(hs, k))
+            _, t_scan, c_scan, _ = timed(lambda: all_pairs_scan(hs, k, rows))
             # Row i of the scan compares N - 1 - i pairs; scale by the pairs actually compared.
-            compared = float(np.sum(N - 1 - rows))
-            t_all = t_scan * (N * (N - 1) / 2) / compared
-            print(f"k = {k}: hashing {t_fast:6.2f} s (peak {peak / 2**20:6.0f} MiB traced), "
-                  f"{graph.number_of_edges()} edges; all-pairs scan {t_all:7.1f} s (extrapolated from "
-                  f"{rows.size} rows, {t_scan:.2f} s); ratio {t_all / t_fast:6.1f}x; "
-                  f"plain {k + 1}-block hashing would verify {block_candidates(hs, k):.3g} candidate pairs")
+            scale = (N * (N - 1) / 2) / float(np.sum(N - 1 - rows))
+            _, t_packed, c_packed, _ = timed(lambda: neighbor_graph(subspace, k, method="all_pairs"))
+            packed_scale = (N / subspace.n_cells) ** 2
+            print(f"k = {k}: hashing wall {t_fast:5.2f} s, CPU {c_fast:5.2f} s (peak {peak / 2**20:4.0f} MiB "
+                  f"traced), {graph.number_of_edges()} edges; plain {k + 1}-block hashing would verify "
+                  f"{block_candidates(hs, k):.3g} candidate pairs")
+            print(f"       numpy all-pairs scan wall {t_scan * scale:6.1f} s, CPU {c_scan * scale:6.1f} s "
+                  f"(from {rows.size} rows): {t_scan * scale / t_fast:5.1f}x wall, {c_scan * scale / c_fast:5.1f}x CPU")
+            print(f"       compiled bit-packed all-pairs wall {t_packed * packed_scale:6.1f} s, CPU "
+                  f"{c_packed * packed_scale:6.1f} s (from {subspace.n_cells} cells): "
+                  f"{t_packed * packed_scale / t_fast:5.1f}x wall, {c_packed * packed_scale / c_fast:5.1f}x CPU")
 
 
 if __name__ == "__main__":
