@@ -46,6 +46,7 @@ def _report(args):
     print(f"wrote {result.html} and {result.markdown} ({total:.1f} s)")
     for section in result.sections:
         print(f"  {'ok ' if section.available else '-- '} {section.title}")
+    print(result.summary)
     return 0
 
 

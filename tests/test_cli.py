@@ -32,6 +32,7 @@ def test_report_writes_the_default_folder_named_after_the_domain(tmp_path, monke
     assert main(["report", "--trials", "4", "--steps", "5", "--seed", "2", "--verdict-budget", "0"]) == 0
     out = capsys.readouterr().out
     assert "wrote chain/report.html and chain/report.md" in out
+    assert "chain: |X| = 32, |A| = 2, |H| = 31, N = 32" in out
     for name in ("report.html", "report.md", "metadata.json"):
         assert (tmp_path / "chain" / name).is_file()
     meta = (tmp_path / "chain" / "metadata.json").read_text()

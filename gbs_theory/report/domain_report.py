@@ -64,6 +64,8 @@ class ReportResult:
         Figure name to the :class:`matplotlib.figure.Figure` drawn (for inspection and tests).
     timings : dict
         Stage name to wall time in seconds.
+    summary : str
+        The main numbers as plain text (what the command prints).
     """
 
     out: Path
@@ -73,6 +75,7 @@ class ReportResult:
     sections: tuple
     figures: dict
     timings: dict
+    summary: str
 
 
 class _Stages:
@@ -241,7 +244,8 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
     meta_path = out / "metadata.json"
     meta_path.write_text(json.dumps(metadata, indent=1, default=str))
     return ReportResult(out=out, html=html_path, markdown=md_path, metadata=meta_path, sections=tuple(doc),
-                        figures=figures, timings={r["stage"]: r["seconds"] for r in stages.records})
+                        figures=figures, timings={r["stage"]: r["seconds"] for r in stages.records},
+                        summary=sections.summary_text(problem, structure, bounds, runs, n_steps))
 
 
 def _versions(version):

@@ -12,7 +12,7 @@ import numpy as np
 from .document import Paragraph, Section, Table, fmt, unavailable
 
 __all__ = ["problem_section", "structure_section", "conditions_section", "bounds_section", "verdicts_section",
-           "error_section", "learning_section", "metadata_section", "noise_rows", "warning_blocks",
+           "error_section", "learning_section", "summary_text", "metadata_section", "noise_rows", "warning_blocks",
            "report_steps"]
 
 
@@ -250,6 +250,29 @@ def learning_section(title, summaries, figure_blocks, n_steps):
                   caption="Accuracy: states where the learner's greedy policy is optimal for r*; value loss: "
                           "mean over states of V*(x) - V^pi(x) under r*.")
     return Section("learning", title, (table, *figure_blocks))
+
+
+def summary_text(problem, structure, bounds, runs, n_steps):
+    """The report's main numbers in a few plain-text lines (printed by ``gbs-theory report``)."""
+    hs = problem.hypotheses
+    lines = [f"{problem.name}: |X| = {hs.n_states}, |A| = {hs.n_actions}, |H| = {hs.n_hypotheses}, N = {hs.n_cells}"]
+    if not structure["neighborhood"].missing:
+        lines.append(f"neighborliness = {structure['neighborhood'].value['neighborliness']}")
+    if not structure["coherence"].missing:
+        c = structure["coherence"].value
+        lines.append(f"c* = {fmt(c.c_star, 6)} (certificate gap {c.gap:.1e})")
+    for kind in ("report", "exact"):
+        if kind in bounds and not bounds[kind].missing:
+            rep, sc = bounds[kind].value["conditions"], bounds[kind].value["sample_complexity"]
+            lines.append(f"{_who(kind)}: eps = {fmt(rep.epsilon)}, lambda = {fmt(rep.lambda_theorem2)}, Corollary 1 "
+                         f"t >= {fmt(sc.printed)} (C_0 form {fmt(sc.proved)}); Theorem 2 "
+                         f"{rep.statement('theorem2').verdict}")
+    if not runs.missing:
+        steps = report_steps(n_steps)
+        lines.append("P[h_t != h*] at t = " + ", ".join(map(str, steps)) + ":")
+        lines += [f"  {label}: " + ", ".join(f"{s.error_rate[t]:.3f}" for t in steps)
+                  for label, s in runs.value["summaries"].items()]
+    return "\n".join(lines)
 
 
 def metadata_section(metadata):
