@@ -39,6 +39,7 @@ up to the solver's accuracy. Only an ``OPTIMAL`` status is accepted: cvxpy repor
 Clarabel's iteration limit as ``USER_LIMIT``, a status it counts as "solution present".
 """
 
+import contextlib
 import numbers
 import os
 import time
@@ -223,7 +224,7 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
         n_jobs = min(hs.n_actions, os.cpu_count() or 1)
     n_jobs = check_scalar(n_jobs, "n_jobs", owner, kind=numbers.Integral, low=1)
     start = time.perf_counter()
-    with ThreadPoolExecutor(max_workers=n_jobs) as pool:
+    with _quiet_cvxpy(), ThreadPoolExecutor(max_workers=n_jobs) as pool:
         games = tuple(pool.map(lambda a: _solve(hs.signs[:, :, a], **options), range(hs.n_actions)))
     lower = np.array([g.lower for g in games])
     upper = np.array([g.upper for g in games])
@@ -274,7 +275,8 @@ def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=
         raise AssumptionViolationError(
             f"The 'hs' parameter of {owner} must satisfy Assumption 1 (one optimal action per hypothesis and "
             f"cell), so that h(x, 0) = -h(x, 1) defines a binary hypothesis; got a space with ties instead.")
-    return _solve(np.concatenate([hs.signs[:, :, 1], hs.signs[:, :, 0]]), **options)
+    with _quiet_cvxpy():
+        return _solve(np.concatenate([hs.signs[:, :, 1], hs.signs[:, :, 0]]), **options)
 
 
 def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=50,
@@ -298,7 +300,19 @@ def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=T
     G = _check_payoff(payoff, "solve_game")
     options = _check_options("solve_game", solver, gap_tol, exact, reduce, method, batch, max_rounds,
                              solver_options)
-    return _solve(G, **options)
+    with _quiet_cvxpy():
+        return _solve(G, **options)
+
+
+@contextlib.contextmanager
+def _quiet_cvxpy():
+    """Silence cvxpy's "Solution may be inaccurate" warning: the status is judged by :class:`_LP`.
+
+    Warning filters are process-wide, so the filter is set once around all the threads.
+    """
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
+        yield
 
 
 def _solve(G, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options):
@@ -489,10 +503,7 @@ class _LP:
         for sparse in (True, False):
             problem, mu, value_rows = self._problem(G, sparse)
             try:
-                with warnings.catch_warnings():
-                    # cvxpy warns when a solution "may be inaccurate"; the status is judged below.
-                    warnings.filterwarnings("ignore", message="Solution may be inaccurate", category=UserWarning)
-                    problem.solve(solver=self.solver, **self.solver_options)
+                problem.solve(solver=self.solver, **self.solver_options)
             except cp.error.SolverError as err:
                 raise SolverError(f"The solver {self.solver} failed on a {G.shape[0]} x {G.shape[1]} game: "
                                   f"{err}") from err
