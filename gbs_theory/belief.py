@@ -94,13 +94,17 @@ def action_mass(hs, probabilities, dtype=np.float32):
     M = membership_matrix(hs, dtype)
     scale = 2.0 ** np.finfo(dtype).nmant
     q = (np.rint(np.asarray(probabilities, dtype=np.float64) * scale) / scale).astype(dtype)
-    q, rows = distinct_rows(q)
-    live = (q > 0).any(axis=0)
+    distinct, rows = distinct_rows(q)
+    if distinct.shape[0] == q.shape[0]:
+        distinct, rows = q, None
+    live = (distinct > 0).any(axis=0)
     if int(live.sum()) < _DENSE_FRACTION * K:
-        delta = q[:, live] @ M[live]
+        delta = distinct[:, live] @ M[live]
     else:
-        delta = q @ M
-    return delta[rows].reshape(-1, A, N).transpose(0, 2, 1)
+        delta = distinct @ M
+    if rows is not None:
+        delta = delta[rows]
+    return delta.reshape(-1, A, N).transpose(0, 2, 1)
 
 
 def distinct_rows(a):

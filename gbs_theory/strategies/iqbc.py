@@ -52,10 +52,13 @@ def vote_entropy(votes, normalised=False):
     Computed in the ``(T, A, N)`` layout of :func:`~gbs_theory.belief.action_mass`.
     """
     n = votes.transpose(0, 2, 1)
-    v_log_v = np.maximum(n, np.finfo(n.dtype).tiny)
-    np.log(v_log_v, out=v_log_v)
-    v_log_v *= n
-    total = v_log_v.sum(axis=1)
+    total = np.zeros((n.shape[0], n.shape[2]), dtype=n.dtype)
+    tiny = np.finfo(n.dtype).tiny
+    for a in range(n.shape[1]):  # one action at a time: the temporaries stay in cache
+        v_log_v = np.maximum(n[:, a], tiny)
+        np.log(v_log_v, out=v_log_v)
+        v_log_v *= n[:, a]
+        total += v_log_v
     if not normalised:
         return -total
     s = n.sum(axis=1)
