@@ -162,7 +162,10 @@ class EMG(QueryStrategy):
         evidence = bh + (gh - bh) * delta
         answer_p = evidence.reshape(T, A, N) / evidence.reshape(T, A, N).sum(axis=1, keepdims=True)
         mean = p @ R
-        after = (bh[None, :, None] * mean[:, None, :] + (gh - bh)[None, :, None] * (M.T @ (p[:, :, None] * R)))
+        # sum_k M[k, n] p[t, k] R[k, r] as one (A N, K) @ (K, T X A) product
+        weighted = (p.T[:, :, None] * R[:, None, :]).reshape(K, -1)
+        approving = (M.T @ weighted).reshape(A * N, T, -1).transpose(1, 0, 2)
+        after = bh[None, :, None] * mean[:, None, :] + (gh - bh)[None, :, None] * approving
         after /= evidence[:, :, None]
         after = after.reshape(T * A * N, X, mdp.n_actions)
         best = q_values(mdp, after).max(axis=2).reshape(T, A * N, X)
