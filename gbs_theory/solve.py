@@ -4,7 +4,8 @@
 ``K`` rewards, and ``optimal_action_sets`` turns them into the greedy sets
 ``A_k(x) = argmax_a Q_k(x, a)`` with an explicit tie tolerance (``../shared/theory.md``,
 Section 1). Everything downstream (hypotheses, cells, neighbourhoods, c*) is built on
-these sets, so ties are never broken by ``argmax``.
+these sets, so ties are never broken by ``argmax``. ``solve_optimal_sets`` does both steps
+at once, without storing ``Q`` for deterministic MDPs (the large domains).
 """
 
 import numbers
