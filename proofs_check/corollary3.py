@@ -178,6 +178,7 @@ def check(rng=None, budget=12.0):
                 f"chat > c*): worst margin {r_worst['every step, C_0']:.3g}.")
     return CheckResult(id="corollary3", title="Corollary 3", statement=STATEMENT, repaired=REPAIRED,
                        verdict=verdict_of(printed_ok, repaired_ok), instances=tried + r_tried,
-                       worst_margin=worst["at t, |H|"], repaired_margin=r_worst["every step, C_0"], evidence=evidence,
+                       worst_margin=min(worst["at t, |H|"], float(frozen.sides[1] - frozen.sides[0]) if frozen
+                                        else math.inf), repaired_margin=r_worst["every step, C_0"], evidence=evidence,
                        witnesses=tuple(witnesses.values()) + tuple(r_witnesses.values()),
                        details={"printed": worst, "repaired": r_worst, "violated_readings": sorted(witnesses)})
