@@ -64,7 +64,8 @@ def neighbor_graph(hs, k=1, *, method="auto"):
     k : int, default 1
         The largest number of hypotheses allowed to disagree on two neighbours (``k >= 0``).
     method : {"auto", "hashing", "all_pairs"}, default "auto"
-        ``"hashing"``: multi-index hashing (see the module docstring); ``"all_pairs"``:
+        ``"hashing"``: multi-index hashing (see the module docstring), falling back to the
+        scan when no hashing plan exists (``k >= K``, or very large k); ``"all_pairs"``:
         the ``O(N^2 K)`` scan; ``"auto"`` picks the cheaper by a cost model. All three
         return the same graph.
 
@@ -278,7 +279,8 @@ def _plan(hs, k, force=False):
     Returns ``(block_hash, groupings)``: ``block_hash`` of shape (N, b) holds the hash of
     each block of coordinates, and ``groupings`` lists the sets of ``k`` masked blocks.
     With ``force`` the cheapest hashing plan is returned whatever the all-pairs cost,
-    unless ``k >= K`` (every pair is then a neighbour, and no ``k + 1`` blocks exist).
+    unless none exists: ``k >= K`` (every pair is then a neighbour, and no ``k + 1`` blocks
+    exist) or every choice of blocks needs more than ``_MAX_GROUPINGS`` groupings.
     """
     N, K = hs.n_cells, hs.n_hypotheses
     best_cost, best = (math.inf if force else N * (N - 1) / 2), None
