@@ -79,7 +79,9 @@ def check(rng=None, budget=6.0):
     violations, steps, step_fail = [], {}, {}
     step_w = None
     tried = 0
-    while tried < 20 or not clock.expired():
+    # The claim is existential for m >= 3 (the step fails there): a small budget must not
+    # read as a refutation, so the search goes on until one failure is seen (capped).
+    while tried < 20 or not clock.expired() or (not any(step_fail.get(m, 0) for m in (3, 4)) and tried < _MAX_TRIES):
         signs = random_signs(rng, K=(2, 5), N=(2, 4), A=(2, 4), assumption1=True)
         m, true = len(signs[0][0]), int(rng.integers(len(signs)))
         inst = Instance(signs, random_prior(rng, len(signs), "tied"), true,
@@ -119,6 +121,9 @@ def check(rng=None, budget=6.0):
                        repaired=None, verdict=verdict_of(ok), instances=sum(cases.values()),
                        worst_margin=min(worst.values()), repaired_margin=None, evidence=evidence, witnesses=witnesses,
                        details={"cases": cases, "worst": worst, "step_failures": step_fail, "step_cases": steps})
+
+
+_MAX_TRIES = 20_000
 
 
 def _size(w):
