@@ -48,13 +48,13 @@ from .summary import summarize
 __all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics"]
 
 _PER_STEP = ("state", "cell", "reward_query", "action", "reward_value", "time")
-_PER_STEP_AND_PRIOR = ("map_correct", "accuracy", "value_loss")
+_PER_STEP_AND_PRIOR = ("map_hypothesis", "map_correct")
 
 
 @dataclass(frozen=True, eq=False)
 class TrialRecords:
     """What happened in the trials of one strategy. Query arrays are (n_trials, n_steps);
-    the three metrics are (n_trials, n_steps + 1), column 0 being the prior.
+    the MAP and its metrics are (n_trials, n_steps + 1), column 0 being the prior.
 
     Attributes
     ----------
@@ -71,6 +71,8 @@ class TrialRecords:
         The expert's answer to a reward query; NaN otherwise.
     time : ndarray of float64
         Seconds per step, the wall time of the batch's step divided by its size.
+    map_hypothesis : ndarray of int64
+        ``hhat_t = argmax_h p_t(h)`` (lowest index among ties), whose policy the learner follows.
     map_correct : ndarray of bool
         Whether ``h*`` is the unique MAP hypothesis (a tie at the top is an error).
     accuracy : ndarray of int64
@@ -86,6 +88,7 @@ class TrialRecords:
     action: np.ndarray
     reward_value: np.ndarray
     time: np.ndarray
+    map_hypothesis: np.ndarray
     map_correct: np.ndarray
     accuracy: np.ndarray
     value_loss: np.ndarray
@@ -97,9 +100,6 @@ class TrialRecords:
     def summary(self, confidence=0.95):
         """A :class:`~gbs_theory.summary.Summary`: P[h_t != h*] with Wilson intervals, mean curves."""
         return summarize(self.map_correct, self.accuracy, self.value_loss, confidence)
-
-    def _arrays(self):
-        return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,18 +134,26 @@ def learner_policies(hs):
     return np.argmax(hs.signs > 0, axis=2)[:, hs.cell_of_state]
 
 
-def policy_metrics(problem):
-    """Accuracy and value loss under ``r*`` of every hypothesis's policy (:func:`learner_policies`).
+def policy_metrics(problem, hypotheses=None):
+    """Accuracy and value loss under ``r*`` of the policies of some hypotheses (:func:`learner_policies`).
+
+    Parameters
+    ----------
+    problem : Problem
+    hypotheses : array_like of int, shape (J,), optional
+        Which hypotheses; all K by default.
 
     Returns
     -------
-    accuracy : ndarray of int64, shape (K,)
+    accuracy : ndarray of int64, shape (J,)
         ``|{x : pi_k(x) in A*(x)}|``.
-    value_loss : ndarray of float64, shape (K,)
+    value_loss : ndarray of float64, shape (J,)
         ``mean_x [V*(x) - V^{pi_k}(x)]`` under ``r*``.
     """
     hs, mdp = problem.hypotheses, problem.mdp
     policies = learner_policies(hs)
+    if hypotheses is not None:
+        policies = policies[np.asarray(hypotheses, dtype=np.int64)]
     optimal = problem.true_optimal_sets()
     accuracy = optimal[np.arange(hs.n_states)[None, :], policies].sum(axis=1)
     r_star = problem.true_reward[None]
@@ -175,8 +183,6 @@ class _Setup:
     noise: NoiseModel
     expert: NoisyExpert
     sigma_hat: float
-    accuracy: np.ndarray
-    value_loss: np.ndarray
     n_steps: int
     seed: int
 
@@ -212,8 +218,7 @@ def _simulate(setup, strategy, start, stop):
     out = {"state": np.full((T, S), -1, dtype=np.int64), "cell": np.full((T, S), -1, dtype=np.int64),
            "reward_query": np.zeros((T, S), dtype=bool), "action": np.full((T, S), -1, dtype=np.int64),
            "reward_value": np.full((T, S), np.nan), "time": np.zeros((T, S)),
-           "map_correct": np.zeros((T, S + 1), dtype=bool), "accuracy": np.zeros((T, S + 1), dtype=np.int64),
-           "value_loss": np.zeros((T, S + 1))}
+           "map_hypothesis": np.zeros((T, S + 1), dtype=np.int64), "map_correct": np.zeros((T, S + 1), dtype=bool)}
     _record_metrics(setup, beliefs, out, 0)
     rows = np.arange(T)
     for t in range(S):
@@ -250,9 +255,8 @@ def _record_metrics(setup, beliefs, out, t):
     best = log_p.argmax(axis=1)
     h_star = setup.true_hypothesis
     unique_top = (log_p >= log_p[:, [h_star]]).sum(axis=1) == 1
+    out["map_hypothesis"][:, t] = best
     out["map_correct"][:, t] = (best == h_star) & unique_top
-    out["accuracy"][:, t] = setup.accuracy[best]
-    out["value_loss"][:, t] = setup.value_loss[best]
 
 
 def _fingerprint(obj, h):
@@ -329,7 +333,11 @@ def _missing_batches(done, n_trials, batch_size):
     return batches
 
 
-def _assemble(batches, n_trials):
+def _assemble(batches, n_trials, metrics):
+    """The records of trials ``0 .. n_trials - 1`` from the stored batches.
+
+    ``metrics = (hypotheses, accuracy, value_loss)``, sorted by hypothesis, covers every MAP.
+    """
     out = {}
     for (start, stop), arrays in sorted(batches.items()):
         for k, v in arrays.items():
@@ -338,7 +346,10 @@ def _assemble(batches, n_trials):
             stop_here = min(stop, n_trials)
             if start < stop_here:
                 out[k][start:stop_here] = v[:stop_here - start]
-    return TrialRecords(**{k: out[k] for k in _PER_STEP + _PER_STEP_AND_PRIOR})
+    hypotheses, accuracy, value_loss = metrics
+    where = np.searchsorted(hypotheses, out["map_hypothesis"])
+    return TrialRecords(**{k: out[k] for k in _PER_STEP + _PER_STEP_AND_PRIOR}, accuracy=accuracy[where],
+                        value_loss=value_loss[where])
 
 
 def _run_task(setup, strategy, start, stop):
@@ -408,10 +419,9 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
         atoms, atom_hypothesis, rewards = _reward_atoms(problem)
     else:
         atoms, atom_hypothesis, rewards = problem.hypotheses, None, None
-    accuracy, value_loss = policy_metrics(problem)
     expert = NoisyExpert.from_problem(problem, noise=noise, sigma=sigma)
     setup = _Setup(atoms, atom_hypothesis, problem.hypotheses.n_hypotheses, problem.true_hypothesis, rewards,
-                   noise, expert, sigma_hat, accuracy, value_loss, n_steps, seed)
+                   noise, expert, sigma_hat, n_steps, seed)
     root = None
     if directory is not None:
         key = _digest(_problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)
@@ -435,7 +445,10 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
         n_computed[name] += stop - start
         if folders[name] is not None:
             _save_batch(folders[name], start, stop, arrays)
-    records = {name: _assemble(done[name], n_trials) for name in named}
+    seen = np.unique(np.concatenate([a["map_hypothesis"].ravel() for d in done.values() for a in d.values()]))
+    # the metrics of the MAP hypotheses only: a few dozen policies to evaluate, not K
+    metrics = (seen, *policy_metrics(problem, seen))
+    records = {name: _assemble(done[name], n_trials, metrics) for name in named}
     return ExperimentResult(records=records, n_computed=n_computed, directory=root)
 
 

@@ -15,12 +15,14 @@ from gbs_theory.summary import wilson_interval
 
 CHAIN = chain_world(12, true_boundary=5, beta_star=0.2)
 STRATEGIES = [GBS(version=1), GBS(version=3), IQBC(), RandomQueries(), EMG()]
+ACCURACY, LOSS = policy_metrics(CHAIN)
 
 
 def _same(a, b):
     for name in a.records:
         ra, rb = a.records[name], b.records[name]
-        for field in ("state", "cell", "reward_query", "action", "map_correct", "accuracy", "value_loss"):
+        for field in ("state", "cell", "reward_query", "action", "map_hypothesis", "map_correct", "accuracy",
+                      "value_loss"):
             np.testing.assert_array_equal(getattr(ra, field), getattr(rb, field), err_msg=f"{name}.{field}")
         np.testing.assert_array_equal(np.isnan(ra.reward_value), np.isnan(rb.reward_value))
 
@@ -41,6 +43,9 @@ def test_records_are_consistent(reference):
         assert (r.accuracy <= n).all() and (r.value_loss >= -1e-9).all() and (r.time >= 0).all()
         # the MAP's policy is optimal when the MAP is h*
         assert (r.accuracy[r.map_correct] == n).all() and np.allclose(r.value_loss[r.map_correct], 0, atol=1e-9)
+        assert (r.map_hypothesis[r.map_correct] == CHAIN.true_hypothesis).all()
+        np.testing.assert_array_equal(r.accuracy, ACCURACY[r.map_hypothesis])
+        np.testing.assert_allclose(r.value_loss, LOSS[r.map_hypothesis], rtol=1e-12)
     s = reference.summary("GBS-v1")
     assert s.error_rate[0] == 1 and s.error_rate[-1] < 1
     assert ((s.error_low <= s.error_rate) & (s.error_rate <= s.error_high)).all()
@@ -121,6 +126,9 @@ def test_policy_metrics_on_the_chain():
     np.testing.assert_array_equal(accuracy, 10 - np.abs(b - 4))
     assert loss[p.true_hypothesis] == pytest.approx(0, abs=1e-9) and (loss[b != 4] > 0).all()
     np.testing.assert_array_equal(learner_policies(p.hypotheses)[0], [1] + [0] * 9)
+    some = np.array([6, 0, 3])
+    np.testing.assert_array_equal(policy_metrics(p, some)[0], accuracy[some])
+    np.testing.assert_allclose(policy_metrics(p, some)[1], loss[some], rtol=1e-12)
 
 
 def test_wilson_interval_by_hand():
