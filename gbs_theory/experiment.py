@@ -47,6 +47,7 @@ from .summary import summarize
 
 __all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics"]
 
+_FORMAT = 2  # of the stored batches; part of the directory key, so older files are never misread
 _PER_STEP = ("state", "cell", "reward_query", "action", "reward_value", "time")
 _PER_STEP_AND_PRIOR = ("map_hypothesis", "map_correct")
 
@@ -424,7 +425,7 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
                    noise, expert, sigma_hat, n_steps, seed)
     root = None
     if directory is not None:
-        key = _digest(_problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)
+        key = _digest(_FORMAT, _problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)
         root = Path(directory) / f"{_safe(problem.name)}-{key}"
     tasks, done, folders = [], {}, {}
     for name, strategy in named.items():
