@@ -104,7 +104,7 @@ def _axes(width=7.0, height=4.2, ncols=1):
     return fig, axes
 
 
-def curves_figure(table, x, series, *, ylabel, title="", log=False, floor=None):
+def curves_figure(table, x, series, *, ylabel, title="", log=False, floor=None, styles=None):
     """Lines ``table[s]`` against ``table[x]`` for each label ``s`` of ``series``, with optional bands.
 
     Parameters
@@ -121,10 +121,12 @@ def curves_figure(table, x, series, *, ylabel, title="", log=False, floor=None):
         stay as they are in the table).
     floor : float, optional
         Lower limit of a logarithmic y axis.
+    styles : dict, optional
+        Line style of some series (e.g. ``{"IQBC": ":"}``, as the paper draws it); solid otherwise.
     """
     fig, (ax,) = _axes(width=9.0)
     for s in series:
-        (line,) = ax.plot(table[x], table[s], label=s, lw=1.6)
+        (line,) = ax.plot(table[x], table[s], (styles or {}).get(s, "-"), label=s, lw=1.6)
         if f"{s} lo" in table:
             ax.fill_between(table[x], table[f"{s} lo"], table[f"{s} hi"], color=line.get_color(), alpha=0.18, lw=0)
     if log:

@@ -103,6 +103,8 @@ class PaperFigure:
 _SMALL = ("GBS-IRL", "IQBC", "EMG")
 _LARGE = ("GBS-IRL", "IQBC")
 _YLABEL = {"accuracy": "accuracy (x n. states)", "value_loss": "value loss"}
+_STYLES = {"IQBC": ":"}
+"""The paper draws GBS-IRL solid and IQBC dotted (Figs. 4 and 8)."""
 
 
 def _random(n_states, n_actions, learners, n_steps, n_problems=10):
@@ -273,7 +275,7 @@ def _figure_section(spec, runs, out, figures):
         table = {"t": next(iter(summaries.values())).steps,
                  **{label: getattr(sm, panel.metric) for label, sm in summaries.items()}}
         name = f"fig{spec.number}{panel.label}"
-        fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric],
+        fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric], styles=_STYLES,
                             title=f"Figure {spec.number}{f'({panel.label})' if panel.label else ''}: {panel.title}")
         figures[name] = fig
         blocks.append(write_figure(

@@ -280,7 +280,8 @@ def metadata_section(metadata):
     params = Table(("parameter", "value"), sorted((k, fmt(v)) for k, v in metadata["parameters"].items()))
     stages = Table(("stage", "wall time (s)", "cache"),
                    [(s["stage"], f"{s['seconds']:.2f}", s["cache"]) for s in metadata["stages"]],
-                   caption=f"Total {sum(s['seconds'] for s in metadata['stages']):.2f} s.")
+                   caption=f"Total {sum(s['seconds'] for s in metadata['stages']):.2f} s for the stages before writing "
+                           "the pages (metadata.json has every stage); 'read back' comes from the cache.")
     env = Table(("software", "version"), sorted(metadata["versions"].items()))
     return Section("metadata", "Run metadata", (
         Paragraph(f"Generated {metadata['created']} by `{metadata['command']}`."), params, stages, env))
