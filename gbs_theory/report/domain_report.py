@@ -8,8 +8,9 @@ cached on disk by its parameters (:mod:`gbs_theory.report.cache`), and writes a 
 Stages: the problem (MDP, rewards, hypothesis space); its structure (neighbour graph,
 neighborliness, coherence ``c*``); the bounds (``epsilon``, ``lambda``, Theorem 2,
 Corollary 1, the conditions of every statement); the verdicts of ``proofs_check`` on
-those statements; the Monte-Carlo runs; the pages. A stage whose library module does not
-exist yet yields a section that says so.
+those statements; the Monte-Carlo runs; the figures; the pages. A stage whose library
+module does not exist yet yields a section that says so; a warning the library issues is
+shown in the section it concerns.
 
 The noise of the report. The paper's experiments use an exact noise model
 (``betahat = beta*``), under which ``epsilon = 0`` and Theorem 2 says nothing (claim 4).
@@ -256,7 +257,6 @@ def _versions(version):
     return versions
 
 
-
 GRAPH_MAX_CELLS = 80
 """Largest number of cells for which the 1-neighbour graph is drawn (beyond it, nobody can read it)."""
 
@@ -316,8 +316,7 @@ def _neighborhood(mod, hs):
     import networkx as nx
 
     graph = mod.neighbor_graph(hs, k=1)
-    result = {"neighborliness": mod.neighborliness(hs), "n_edges": graph.number_of_edges(),
-              "connected": nx.is_connected(graph), "drawing": None}
+    result = {"neighborliness": mod.neighborliness(hs), "n_edges": graph.number_of_edges(), "drawing": None}
     if hs.n_cells <= GRAPH_MAX_CELLS:
         pos = nx.kamada_kawai_layout(graph) if graph.number_of_edges() else nx.circular_layout(graph)
         result["drawing"] = {
