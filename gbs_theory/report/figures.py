@@ -157,7 +157,7 @@ def error_bound_figure(table, empirical, bounds, *, floor, title=""):
     fig, (ax,) = _axes(width=9.0, height=4.8)
     for s in empirical:
         (line,) = ax.plot(table["t"], table[s], label=s, lw=1.5)
-        ax.fill_between(table["t"], table[f"{s} lo"], table[f"{s} hi"], color=line.get_color(), alpha=0.15, lw=0)
+        ax.fill_between(table["t"], table[f"{s} lo"], table[f"{s} hi"], color=line.get_color(), alpha=0.08, lw=0)
     for s, style in zip(bounds, ("--", ":", "-.")):
         ax.plot(table["t"], table[s], style, color="black", lw=1.4, label=s)
     ax.set_yscale("log", nonpositive="clip")
