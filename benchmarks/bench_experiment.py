@@ -11,9 +11,11 @@ Measured, in one process, on the issue's two targets:
 The baseline is the loop a user would write with the one-trial objects: for each trial,
 ``Belief(hs)``, then ``strategy.select(belief, rng)``, ``expert.answer_action`` and
 ``belief.update`` at every step. It is run on ``--baseline-trials`` trials and its time
-per trial extrapolated linearly to ``--trials`` (every trial does the same work). Both
-sides exclude building the domain; ``run_experiment`` includes its per-hypothesis metric
-tables, which the loop does not compute.
+per trial extrapolated linearly to ``--trials`` (every trial does the same work). The
+loop uses the same exact, pruned product per belief (:func:`~gbs_theory.belief.action_mass`),
+so the ratio measures the batching alone. Both sides exclude building the domain;
+``run_experiment`` includes its metrics (policy evaluations of the MAP hypotheses), which
+the loop does not compute.
 """
 
 import argparse
