@@ -12,8 +12,9 @@ batch size, or the number of trials asked for. Every strategy's trial ``i`` star
 the same stream (common random numbers across strategies).
 
 Speed. A batch of trials is simulated together: one product gives W for all of them
-(:mod:`gbs_theory.belief`), and the per-trial metrics are table look-ups, computed once
-per hypothesis.
+(:mod:`gbs_theory.belief`). The trials record their MAP hypothesis at every step; the
+accuracy and value loss are then looked up from one policy evaluation per hypothesis that
+was ever a MAP (a few dozen, not K).
 
 Resuming. With ``directory``, each batch is written atomically (a temporary file, then
 ``os.replace``) as soon as it finishes, under a folder keyed by a fingerprint of the
