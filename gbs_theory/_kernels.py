@@ -55,33 +55,32 @@ def evaluate_functional_graph(succ, r, gamma, V, state, stack):
 
 
 @nb.njit(cache=True, nogil=True)
-def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, warm_sweeps, V, Qk, policy, succ, r, state,
-                          stack):
+def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, warm_sweeps, V, Qk, Q_max, policy, succ, r,
+                          state, stack):
     """Policy iteration for one reward ``Rk`` (X, A) of a deterministic MDP.
 
     It starts from the greedy policy of ``warm_sweeps`` value-iteration sweeps.
 
-    Writes the values of the last policy evaluated in ``V`` (X,) and its Q-values
-    ``Qk = Rk + gamma * V[next_state]`` in ``Qk`` (X, A), computed by the last improvement
-    round (which, when it changes nothing, is the answer). Returns the number of
-    improvement rounds, or ``-1`` if the policy still changed after ``max_iter`` rounds.
-    An action replaces the current one only when it is better by more than
-    ``tau = rtol * max|Rk| / (1 - gamma)``. ``policy``, ``succ``, ``r``, ``state`` and
-    ``stack`` are scratch arrays of length X.
+    Writes the values of the last policy evaluated in ``V`` (X,), its Q-values
+    ``Qk = Rk + gamma * V[next_state]`` in ``Qk`` (X, A) and their row maxima in ``Q_max``
+    (X,), computed by the last improvement round (which, when it changes nothing, is the
+    answer). Returns the number of improvement rounds, or ``-1`` if the policy still
+    changed after ``max_iter`` rounds, and ``max |Qk|``. An action replaces the current
+    one only when it is better by more than ``tau = rtol * max|Rk| / (1 - gamma)``.
+    ``policy``, ``succ``, ``r``, ``state`` and ``stack`` are scratch arrays of length X.
     """
     X, A = Rk.shape
     scale = 0.0
     for x in range(X):
-        for a in range(A):
-            scale = max(scale, abs(Rk[x, a]))
-    tau = rtol * scale / (1.0 - gamma)
-    for x in range(X):
         best = 0
+        scale = max(scale, abs(Rk[x, 0]))
         for a in range(1, A):
+            scale = max(scale, abs(Rk[x, a]))
             if Rk[x, a] > Rk[x, best]:
                 best = a
         policy[x] = best
         V[x] = Rk[x, best]
+    tau = rtol * scale / (1.0 - gamma)
     # Warm start: Jacobi value-iteration sweeps from the one-step values; the greedy
     # policy of the last sweep starts policy iteration.
     for _ in range(warm_sweeps):
@@ -99,29 +98,33 @@ def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, warm_sweeps, V,
             V[x] = r[x]
     n = 0
     changed = True
+    q_scale = 0.0
     while n < max_iter:
         for x in range(X):
             succ[x] = next_state[x, policy[x]]
             r[x] = Rk[x, policy[x]]
         evaluate_functional_graph(succ, r, gamma, V, state, stack)
         changed = False
+        q_scale = 0.0
         for x in range(X):
-            cur = r[x] + gamma * V[succ[x]]
+            cur = r[x] + gamma * V[succ[x]]  # = Qk[x, policy[x]], the same operations
             best = policy[x]
             q_best = cur
             for a in range(A):
                 q = Rk[x, a] + gamma * V[next_state[x, a]]
                 Qk[x, a] = q
+                q_scale = max(q_scale, abs(q))
                 if q > q_best:
                     best = a
                     q_best = q
+            Q_max[x] = q_best
             if q_best > cur + tau:
                 policy[x] = best
                 changed = True
         n += 1
         if not changed:
             break
-    return -1 if changed else n
+    return (-1 if changed else n), q_scale
 
 
 @nb.njit(cache=True, parallel=True)
@@ -136,10 +139,10 @@ def policy_iteration_deterministic(next_state, R, gamma, rtol, max_iter, warm_sw
     """
     K, X, A = R.shape
     for c in nb.prange(n_chunks):
-        V, policy, succ, r, state, stack = _scratch(X)
+        V, Q_max, policy, succ, r, state, stack = _scratch(X)
         for k in range(c, K, n_chunks):
-            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, warm_sweeps, V, Q[k],
-                                             policy, succ, r, state, stack)
+            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, warm_sweeps, V, Q[k], Q_max,
+                                             policy, succ, r, state, stack)[0]
 
 
 @nb.njit(cache=True, parallel=True)
@@ -149,33 +152,27 @@ def optimal_sets_deterministic(next_state, R, gamma, rtol, max_iter, warm_sweeps
 
     Bit for bit the sets that ``optimal_action_sets`` computes from the ``Q`` of
     :func:`policy_iteration_deterministic`: ``a`` is optimal in ``x`` when
-    ``Q[x, a] >= max_b Q[x, b] - (atol + set_rtol * max_{y, b} |Q[y, b]|)``. Each thread
-    keeps one reward's ``Q`` (X, A) in a scratch array, which stays in cache.
+    ``Q[x, a] >= max_b Q[x, b] - (atol + set_rtol * max_{y, b} |Q[y, b]|)``, the row maxima
+    and the scale being those tracked by the last improvement round. Each thread keeps
+    one reward's ``Q`` (X, A) in a scratch array, which stays in cache.
     """
     K, X, A = R.shape
     for c in nb.prange(n_chunks):
-        V, policy, succ, r, state, stack = _scratch(X)
+        V, Q_max, policy, succ, r, state, stack = _scratch(X)
         Qk = np.empty((X, A))
         for k in range(c, K, n_chunks):
-            iters[k] = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, warm_sweeps, V, Qk,
-                                             policy, succ, r, state, stack)
-            scale = 0.0
-            for x in range(X):
-                for a in range(A):
-                    scale = max(scale, abs(Qk[x, a]))
+            iters[k], scale = _policy_iteration_one(next_state, R[k], gamma, rtol, max_iter, warm_sweeps, V, Qk,
+                                                    Q_max, policy, succ, r, state, stack)
             slack = atol + set_rtol * scale
             for x in range(X):
-                best = Qk[x, 0]
-                for a in range(1, A):
-                    best = max(best, Qk[x, a])
                 for a in range(A):
-                    sets[k, x, a] = Qk[x, a] >= best - slack
+                    sets[k, x, a] = Qk[x, a] >= Q_max[x] - slack
 
 
 @nb.njit(cache=True, nogil=True)
 def _scratch(X):
-    """The per-thread scratch arrays of :func:`_policy_iteration_one`."""
-    return (np.empty(X), np.empty(X, dtype=np.int64), np.empty(X, dtype=np.int64), np.empty(X),
+    """The per-thread scratch arrays of :func:`_policy_iteration_one` (all but ``Qk``)."""
+    return (np.empty(X), np.empty(X), np.empty(X, dtype=np.int64), np.empty(X, dtype=np.int64), np.empty(X),
             np.empty(X, dtype=np.int8), np.empty(X, dtype=np.int64))
 
 
