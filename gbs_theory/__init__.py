@@ -15,7 +15,7 @@ from .bounds import (ConditionsReport, SampleComplexity, Theorem2Bound, conditio
 from .coherence import CoherenceResult, coherence, nowak_coherence
 from .errors import (AssumptionViolationError, AssumptionWarning, ConvergenceWarning, GBSError, GBSWarning,
                      InvalidInputError, SolverError)
-from .experiment import ExperimentResult, run_experiment
+from .experiment import ExperimentResult, TrialRecords, run_experiment
 from .expert import NoisyExpert
 from .hypotheses import HypothesisSpace
 from .mdp import FiniteMDP
@@ -23,8 +23,8 @@ from .neighborhood import is_k_neighborly, neighbor_graph, neighborliness
 from .noise import NoiseModel
 from .problem import Problem, make_problem
 from .solve import bellman_residual, optimal_action_sets, q_values
-from .strategies import EMG, GBS, IQBC, RandomQueries, RewardQueries
-from .summary import summarize, wilson_interval
+from .strategies import EMG, GBS, IQBC, QueryStrategy, RandomQueries, RewardQueries
+from .summary import Summary, summarize, wilson_interval
 
 __version__ = "0.1.0"
 
@@ -32,7 +32,8 @@ __all__ = [
     "AssumptionViolationError", "AssumptionWarning", "Belief", "Beliefs", "CoherenceResult", "ConditionsReport",
     "ConvergenceWarning", "EMG", "SampleComplexity", "Theorem2Bound", "coherence", "initial_odds", "nowak_coherence",
     "ExperimentResult", "FiniteMDP", "GBS", "GBSError", "GBSWarning", "HypothesisSpace", "IQBC",
-    "InvalidInputError", "NoiseModel", "NoisyExpert", "Problem", "RandomQueries", "RewardQueries", "SolverError",
+    "InvalidInputError", "NoiseModel", "NoisyExpert", "Problem", "QueryStrategy", "RandomQueries", "RewardQueries",
+    "SolverError", "Summary", "TrialRecords",
     "bellman_residual", "conditions", "domains", "epsilon", "epsilon_printed", "expected_eta", "is_k_neighborly",
     "make_problem", "neighbor_graph", "neighborliness", "optimal_action_sets", "q_values", "rate_lambda",
     "run_experiment", "sample_complexity", "summarize", "theorem2_bound", "wilson_interval",
