@@ -3,6 +3,9 @@
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+from scipy import integrate, stats
 
 from gbs_theory import FiniteMDP, InvalidInputError, q_values
 from gbs_theory.belief import Belief, Beliefs
@@ -13,7 +16,7 @@ from gbs_theory.problem import make_problem
 from gbs_theory.strategies import EMG, GBS, IQBC, STOP, RandomQueries, RewardQueries
 from gbs_theory.strategies.gbs import one_neighbour_pairs
 from gbs_theory.strategies.iqbc import vote_entropy
-from gbs_theory.strategies.reward_queries import group_separation
+from gbs_theory.strategies.reward_queries import answer_information, group_separation
 
 from .strategies import hypothesis_spaces, seeds
 
@@ -174,6 +177,62 @@ def test_group_separation_by_hand():
     # state 0: group means 0 and 1 (B = 0.25), no spread; state 1: means 0.5, 0.5 (B = 0)
     np.testing.assert_allclose(group_separation(p, groups, rewards, 1.0, "between"), [[0.25, 0.0]])
     np.testing.assert_allclose(group_separation(p, groups, rewards, 1.0, "fisher"), [[0.25 / 0.5, 0.0]])
+
+
+def _mixture_information(weights, values, sd):
+    """``H(u) - H(u | r)`` for ``u ~ sum_k w_k N(v_k, sd^2)``, by adaptive quadrature (the reference)."""
+    def f(u):
+        return float(np.dot(weights, stats.norm.pdf(u, values, sd)))
+    lo, hi = min(values) - 12 * sd, max(values) + 12 * sd
+    h_u = integrate.quad(lambda u: -f(u) * np.log(f(u)) if f(u) > 0 else 0.0, lo, hi, limit=200,
+                         points=sorted(set(values)))[0]
+    return h_u - 0.5 * np.log(2 * np.pi * np.e * sd**2)
+
+
+def test_answer_information_by_hand():
+    # two rewards of mass 0.3, 0.7: state 0 tells them apart, state 1 does not
+    p = np.array([[0.3, 0.7]])
+    rewards = np.array([[0.0, 2.0], [1.0, 2.0]])
+    for sigma_hat in (0.1, 1.0, 4.0):
+        info = answer_information(p, None, rewards, sigma_hat)
+        expected = _mixture_information([0.3, 0.7], [0.0, 1.0], np.sqrt(sigma_hat / 2))
+        np.testing.assert_allclose(info, [[expected, 0.0]], atol=1e-6)
+    # nearly noiseless answers: the whole entropy of the reward, 0.3 log(1/0.3) + 0.7 log(1/0.7)
+    np.testing.assert_allclose(answer_information(p, None, rewards, 1e-4)[0, 0],
+                               -(0.3 * np.log(0.3) + 0.7 * np.log(0.7)), atol=1e-6)
+    # one group holding both rewards: nothing to learn about the group
+    np.testing.assert_allclose(answer_information(p, np.array([[0, 0]]), rewards, 1.0), [[0.0, 0.0]], atol=1e-12)
+
+
+@given(p=hnp.arrays(np.float64, (3, 4), elements=st.floats(0.01, 1.0)),
+       rewards=hnp.arrays(np.float64, (4, 3), elements=st.sampled_from([0.0, 1.0, -0.5, 2.0])),
+       labels=hnp.arrays(np.int64, (3, 4), elements=st.integers(0, 2)),
+       sigma_hat=st.sampled_from([0.05, 0.5, 2.0]))
+def test_answer_information_is_bounded_and_groups_lose_information(p, rewards, labels, sigma_hat):
+    p = p / p.sum(axis=1, keepdims=True)
+    whole = answer_information(p, None, rewards, sigma_hat)
+    own = answer_information(p, np.tile(np.arange(4), (3, 1)), rewards, sigma_hat)
+    grouped = answer_information(p, labels, rewards, sigma_hat)
+    entropy = -(p * np.log(p)).sum(axis=1, keepdims=True)
+    np.testing.assert_allclose(own, whole, atol=1e-6)
+    assert (whole >= -1e-6).all() and (whole <= entropy + 1e-6).all()
+    # I(u; g) <= I(u; r): the group is a function of the reward
+    assert (grouped >= -1e-6).all() and (grouped <= whole + 1e-6).all()
+
+
+def test_reward_queries_ask_the_most_uncertain_reward():
+    # four hypotheses with distinct rewards; the mass paying at states 0, 1, 2 is 0.1, 0.3, 0.5
+    hs = _space([[0, 0, 0], [1, 1, 1], [2, 2, 2], [0, 1, 2]])
+    rewards = np.array([[1.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]])
+    b = Belief(hs, np.array([0.1, 0.4, 0.3, 0.2]), rewards=rewards)
+    assert RewardQueries(sigma_hat=0.1).select(b, 0) == (2, True)
+    np.testing.assert_allclose(answer_information(b.probabilities[None], None, rewards, 0.1),
+                               [[_mixture_information([0.9, 0.1], [0.0, 1.0], np.sqrt(0.05)),
+                                 _mixture_information([0.7, 0.3], [0.0, 1.0], np.sqrt(0.05)),
+                                 _mixture_information([0.5, 0.5], [0.0, 1.0], np.sqrt(0.05))]], atol=1e-6)
+    # argmin W is cell 0, where hypotheses 0 and 3 share action 0: the Fisher ratio prefers state 1, paid by
+    # hypothesis 2 alone (its own group: a gap of means at no spread), though its answer is less uncertain
+    assert RewardQueries(criterion="fisher", sigma_hat=0.1, tie="first").select(b, 0) == (1, True)
 
 
 def test_reward_queries_pick_the_separating_state():
