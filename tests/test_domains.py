@@ -12,7 +12,7 @@ from gbs_theory import InvalidInputError
 from gbs_theory.domains import DOMAINS, driver, grid_world, puddle_world, random_mdp, trap_world
 from gbs_theory.domains._rewards import sample_rewards, sparsity_level
 from gbs_theory.domains.driver import driver_mdp, driver_reward
-from gbs_theory.domains.grid import DOWN, LEFT, RIGHT, UP
+from gbs_theory.domains.grid import DOWN, LEFT, RIGHT, UP, goal_distances
 from gbs_theory.domains.puddle import puddle_mdp, puddle_reward
 from gbs_theory.domains.trap import trap_mdp
 from gbs_theory.hypotheses import HypothesisSpace
@@ -215,15 +215,29 @@ def test_driver_r_star_never_drives_into_a_crash():
     assert leads_to_crash.any() and not (p.true_optimal_sets() & leads_to_crash).any()
 
 
-def test_grid_sparse_and_shaped_rewards_give_the_same_hypothesis_space():
+def test_grid_shaped_rewards_are_dense_state_rewards_with_r_stars_policy():
     a, b = grid_world(rng=2, n_rewards=60), grid_world(rng=2, n_rewards=60, shaped=True)
-    assert a.true_reward.shape == (190,) and b.true_reward.shape == (190, 4)
-    assert np.count_nonzero(a.true_reward) == 1 and np.count_nonzero(b.true_reward) > 190
-    np.testing.assert_array_equal(a.hypotheses.signs, b.hypotheses.signs)
-    np.testing.assert_array_equal(a.hypotheses.cell_of_state, b.hypotheses.cell_of_state)
+    assert a.true_reward.shape == (190,) and b.true_reward.shape == (190,) and b.rewards.shape == (60, 190)
+    assert np.count_nonzero(a.true_reward) == 1 and np.count_nonzero(b.true_reward) == 190
+    # r* shaped: 1 at the goal (top-right corner, state 18), minus the Manhattan distance elsewhere.
+    assert b.true_reward[18] == 1.0 and b.true_reward[17] == -1.0 and b.true_reward[_cell(9, 0, 19)] == -27.0
+    np.testing.assert_array_equal(a.true_optimal_sets(), b.true_optimal_sets())
     np.testing.assert_array_equal(a.prior, b.prior)
+    # Every shaped reward is its sparse reward minus the distance to its nearest paying state.
+    np.testing.assert_array_equal(b.rewards == 1.0, a.rewards == 1.0)
+    assert (b.rewards[a.rewards == 0] < 0).all()
+    # A reward paying at one state keeps its optimal sets (shortest moves to its goal raise both terms).
+    one = np.count_nonzero(a.rewards, axis=1) == 1
+    np.testing.assert_array_equal(solve_optimal_sets(a.mdp, a.rewards[one]), solve_optimal_sets(b.mdp, b.rewards[one]))
     # From the bottom-left corner the shortest ways to the top-right goal go up or right.
     assert set(np.flatnonzero(a.true_optimal_sets()[_cell(9, 0, 19)])) == {UP, RIGHT}
+
+
+def test_goal_distances_by_hand():
+    # 2 x 3 grid, goals at (0, 0) in row 0, at (0, 2) and (1, 0) in row 1
+    goals = np.zeros((2, 6), dtype=bool)
+    goals[0, 0] = goals[1, 2] = goals[1, 3] = True
+    np.testing.assert_array_equal(goal_distances(goals, 2, 3), [[0, 1, 2, 1, 2, 3], [1, 1, 0, 0, 1, 1]])
 
 
 def test_random_mdp_r_star_is_half_sparse_and_rows_are_dense():

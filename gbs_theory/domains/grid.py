@@ -10,10 +10,23 @@ in which the agent must reach the top-right corner. The paper says no more; our 
 deterministic moves, discount 0.95, r* = 1 at the goal and 0 elsewhere (a state reward),
 and the goal is not absorbing (the agent keeps collecting its reward there by pushing
 into the corner). Figure 11 contrasts this sparse reward with a dense, shaped one
-(Ng et al. 1999); ``shaped=True`` adds the potential-based term
-``gamma * Phi(next(x, a)) - Phi(x)``, ``Phi(x) = -(Manhattan distance from x to the goal)``,
-to *every* sampled reward, turning them into dense state-action rewards whose optimal
-policies, hence H and its cells, are exactly those of the sparse ones (same prior too).
+(Ng et al. 1999) and asks the expert for *rewards*, ``u ~ N(r*(x), sigma / 2)`` (eq. 11):
+the shaped reward must stay a state reward ``r(x)``. ``shaped=True`` turns every sampled
+reward ``r_k`` into ``r_k(x) + Phi_k(x)``, ``Phi_k(x) = -(Manhattan distance from x to the
+nearest state where r_k is non-zero)``, i.e. each reward is shaped towards its own goals.
+Why not Ng et al.'s potential term ``gamma Phi(y) - Phi(x)``: it depends on the move, so it
+gives state-action rewards, and reward answers ``r(x)`` would be undefined. Why each
+reward its own potential: one potential shared by all rewards (r*'s) shifts every reward
+of a state by the same known amount, so a reward answer would tell exactly what it tells
+in the sparse case and Figure 11(b) could not differ from 11(a); the paper says that with
+the shaped reward "convergence is extremely fast even in the presence of random
+sampling", which holds when an answer at any state tells the distance to the goal. The
+shaped r* pays 1 at the goal and ``-d(x, goal)`` elsewhere; its optimal sets are those of
+the sparse r* (every shortest move to the goal raises both terms at once; tested). Not so
+for every sampled reward: one paying at one state keeps its optimal sets, one paying at two
+may not (on the sample of ``rng=0``, 109 of the 254 two-state rewards change), so H is
+built from the shaped rewards themselves. The prior stays the
+sparsity prior of the underlying sparse rewards, as the shaped ones have no zero entry.
 """
 
 import numbers
@@ -27,7 +40,7 @@ from ..noise import NoiseModel
 from ..problem import make_problem
 from ._rewards import sample_rewards
 
-__all__ = ["grid_world", "grid_moves", "grid_coordinates", "UP", "RIGHT", "DOWN", "LEFT", "DIRECTIONS"]
+__all__ = ["grid_world", "grid_moves", "grid_coordinates", "goal_distances", "UP", "RIGHT", "DOWN", "LEFT", "DIRECTIONS"]
 
 UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
 DIRECTIONS = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
@@ -59,6 +72,26 @@ def grid_moves(n_rows, n_cols, distance=1):
     return r * n_cols + c
 
 
+def goal_distances(goals, n_rows, n_cols):
+    """Manhattan distance from every state to the nearest goal of each row.
+
+    Parameters
+    ----------
+    goals : ndarray of bool, shape (K, X)
+        The goal states of each row; every row has at least one.
+    n_rows, n_cols : int
+
+    Returns
+    -------
+    ndarray of float64, shape (K, X)
+        ``min_{g : goals[k, g]} |row(x) - row(g)| + |col(x) - col(g)|``; the grid has no walls,
+        so this is also the number of moves to the nearest goal.
+    """
+    row, col = grid_coordinates(n_rows, n_cols)
+    d = np.abs(row[:, None] - row[None, :]) + np.abs(col[:, None] - col[None, :])
+    return np.where(goals[:, None, :], d[None], np.iinfo(d.dtype).max).min(axis=2).astype(float)
+
+
 def grid_world(*, rng=None, n_cols=19, n_rows=10, n_rewards=500, shaped=False, gamma=0.95, gamma_star=0.9,
                sparsity_factor=2.0):
     """The grid world of Section 4.2: reach the top-right corner of a 19 x 10 grid.
@@ -72,7 +105,7 @@ def grid_world(*, rng=None, n_cols=19, n_rows=10, n_rewards=500, shaped=False, g
     n_rewards : int, default 500
         Size of the reward sample, r* included.
     shaped : bool, default False
-        Add the potential-based shaping term of the module docstring to every reward.
+        Shape every reward towards its own goals (module docstring): dense state rewards.
     gamma : float, default 0.95
         Discount.
     gamma_star : float, default 0.9
@@ -83,7 +116,7 @@ def grid_world(*, rng=None, n_cols=19, n_rows=10, n_rewards=500, shaped=False, g
     Returns
     -------
     Problem
-        ``true_reward`` of shape (X,), or (X, 4) when ``shaped``.
+        ``true_reward`` of shape (X,).
     """
     owner = "grid_world"
     n_cols = check_scalar(n_cols, "n_cols", owner, kind=numbers.Integral, low=2)
@@ -97,15 +130,14 @@ def grid_world(*, rng=None, n_cols=19, n_rows=10, n_rewards=500, shaped=False, g
     sample = sample_rewards(r_star, n_rewards, rng=gen, sparsity_factor=sparsity_factor)
     rewards = sample.rewards
     if shaped:
-        row, col = grid_coordinates(n_rows, n_cols)
-        phi = -(row + (n_cols - 1 - col)).astype(float)
-        rewards = rewards[:, :, None] + (gamma * phi[next_state] - phi[:, None])[None]
+        rewards = rewards - goal_distances(rewards != 0, n_rows, n_cols)
     noise = NoiseModel.aggregated(gamma_star, n_actions=4)
     description = (f"Grid world of Section 4.2: {n_cols} x {n_rows} cells, 4 deterministic moves (stopping at the "
                    f"edge), goal at the top-right corner (not absorbing), r* = 1 at the goal; {n_rewards} rewards of "
                    f"similar range and sparsity, prior proportional to sparsity"
-                   + ("; every reward shaped by gamma Phi(y) - Phi(x), Phi = -Manhattan distance to the goal "
-                      "(same optimal policies, dense rewards)" if shaped else "")
+                   + ("; every reward shaped into a dense state reward r(x) - (Manhattan distance from x to the "
+                      "nearest state r pays), so r* = 1 at the goal and -distance to it elsewhere (same optimal "
+                      "policy as the sparse r*; the prior is the sparse rewards')" if shaped else "")
                    + f"; discount {gamma}.")
     return make_problem("grid", mdp, rewards, sample.prior, sample.true_index, noise, description,
                         params={"n_cols": n_cols, "n_rows": n_rows, "n_rewards": n_rewards, "shaped": bool(shaped),
