@@ -456,7 +456,7 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
 
 def _execute(setup, tasks, n_jobs, client, progress):
     """Yield ``(name, start, stop, arrays)`` for every task as it finishes."""
-    from tqdm.auto import tqdm
+    from tqdm import tqdm
 
     bar = tqdm(total=len(tasks), disable=not progress, desc="batches")
     names = [t[0] for t in tasks]

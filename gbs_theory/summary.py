@@ -2,9 +2,9 @@
 
 import numbers
 from dataclasses import dataclass
+from statistics import NormalDist
 
 import numpy as np
-from scipy.stats import norm
 
 from ._validation import check_array, check_scalar, fail
 
@@ -50,7 +50,7 @@ def wilson_interval(successes, n, confidence=0.95):
     s = check_array(successes, "successes", owner)
     if ((s < 0) | (s > n)).any():
         fail("successes", owner, f"lie in [0, n = {n}]", repr(float(s[(s < 0) | (s > n)][0])))
-    z = norm.ppf(0.5 + confidence / 2.0)
+    z = NormalDist().inv_cdf(0.5 + confidence / 2.0)
     phat = s / n
     centre = phat + z**2 / (2 * n)
     half = z * np.sqrt(phat * (1 - phat) / n + z**2 / (4 * n**2))

@@ -32,7 +32,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from tqdm.auto import tqdm
+from tqdm import tqdm
 
 from .._validation import check_scalar, fail
 from ..domains import DOMAINS, get_domain

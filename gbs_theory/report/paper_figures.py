@@ -15,6 +15,11 @@ Choices the paper leaves open, fixed here and stated on the page:
   update is the domain's noise model (eq. 10 with ``gamma* = 0.9``, exact, as Section 4
   says);
 * the reward noise of Section 4.2 is ``sigma = REWARD_SIGMA`` (eq. 11, the paper gives none);
+* Figure 11 pools the trials of ``n_problems`` grids, each with its own reward sample: on one
+  sample the active reward queries ask the same states in every trial (every answer away
+  from the goal is about 0), so they find r*'s goal in all trials or in none, and one
+  sample would show where its goal falls in that order rather than how the rule does
+  (:mod:`gbs_theory.strategies.reward_queries`);
 * Figure 3 times 10 trials of 50 queries on one MDP of each size (it shows computation
   time, which needs no more), the total of a trial's step times, batched as our runs are.
 """
@@ -27,7 +32,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from tqdm.auto import tqdm
+from tqdm import tqdm
 
 from .._validation import check_scalar, fail
 from ..errors import InvalidInputError
@@ -123,7 +128,7 @@ _F4 = {(x, a): _random(x, a, _LARGE, 100) for x in (50, 100) for a in (5, 10)}
 _F8 = {name: Setting(name, name, {}, None, _LARGE, 100) for name in ("puddle", "trap", "driver")}
 _F10 = Setting("grid-random-feedback", "grid", {}, None, ("random actions", "random rewards",
                                                           "random actions and rewards"), 100, True)
-_F11 = {shaped: Setting(f"grid-{'dense' if shaped else 'sparse'}", "grid", {"shaped": shaped}, None,
+_F11 = {shaped: Setting(f"grid-{'dense' if shaped else 'sparse'}", "grid", {"shaped": shaped}, 10,
                         ("active reward sampling", "GBS-IRL", "random reward sampling"), 100, True)
         for shaped in (False, True)}
 _F3 = tuple(Setting(f"timing-{x}x{a}", "random", {"n_states": x, "n_actions": a}, None, _SMALL, FIG3_STEPS)
@@ -164,7 +169,8 @@ PAPER_FIGURES = (
                  "informative.",)),
     PaperFigure("11", "Grid world: active reward queries, sparse against dense (shaped) reward",
                 "19 x 10 grid world, 100 queries: active reward sampling, GBS-IRL (action queries) and random "
-                f"reward sampling; (a) sparse r*, (b) shaped r* (ours: sigma = {REWARD_SIGMA}).", tuple(_F11.values()),
+                f"reward sampling; (a) sparse r*, (b) shaped r* (ours: sigma = {REWARD_SIGMA}, trials of several "
+                "grids pooled, each with its own reward sample).", tuple(_F11.values()),
                 (Panel("a", _F11[False].key, "value_loss", "Value loss, sparse reward", "axis 2 .. 10"),
                  Panel("b", _F11[True].key, "value_loss", "Value loss, shaped reward", "axis 0 .. 6")),
                 ("With the shaped reward convergence is extremely fast even with random sampling; with the sparse "
