@@ -40,7 +40,8 @@ from ..noise import NoiseModel
 from ..problem import make_problem
 from ._rewards import sample_rewards
 
-__all__ = ["grid_world", "grid_moves", "grid_coordinates", "goal_distances", "UP", "RIGHT", "DOWN", "LEFT", "DIRECTIONS"]
+__all__ = ["grid_world", "grid_moves", "grid_coordinates", "goal_distances", "UP", "RIGHT", "DOWN", "LEFT",
+           "DIRECTIONS"]
 
 UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
 DIRECTIONS = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])

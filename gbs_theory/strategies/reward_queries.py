@@ -37,10 +37,13 @@ the same order in every trial, and finds the goal within 100 steps in all trials
   one half) and does not ask again a state already answered (its information is then
   about 0): 100 distinct states in 100 steps, against about 78 for random queries
   (``190 (1 - (1 - 1/190)^100)``), in the order of a Bayes search over the sample. Where
-  r*'s goal falls in that order is a property of the sample: on ``grid_world(rng=0)`` the
-  goal state ranks 152nd of 190 by prior mass (two rewards of the 500 pay there), and no
-  criterion that trusts the posterior reaches it within 100 steps; over many samples its
-  rank is spread and the information criterion is ahead of random queries.
+  r*'s goal falls in that order is a property of the sample: on ``grid_world(rng=0)``, 146
+  of the 190 states have more prior mass paying there than the goal (two rewards of the
+  500 pay at the goal), and the criterion does not reach it within 100 steps; over many
+  samples its place is spread, and the criterion is ahead of random reward queries.
+  Measured with ``run_experiment`` (``sigma = 0.1``, 40 grids x 5 trials), ``P[h_t != h*]``
+  at t = 25, 50, 100: 0.74, 0.57, 0.20 (information), 0.86, 0.75, 0.59 (random reward
+  queries), 0.97, 0.91, 0.60 (``"group_information"``), 1.00, 1.00, 0.87 (``"fisher"``).
 * The Fisher ratio scores something else: with ``q_g`` the mass of group ``g`` paying
   at ``x'``, ``B = sum_g P(g) (q_g - q)^2`` and ``S = sum_g P(g) q_g (1 - q_g)``, it is
   largest where the few rewards paying at ``x'`` sit in one group at the cell GBS would
