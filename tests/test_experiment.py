@@ -69,7 +69,8 @@ def test_one_or_two_workers_and_any_batch_size_give_the_same_results(reference):
 
 
 def test_a_dask_cluster_gives_the_same_results(reference):
-    distributed = pytest.importorskip("dask.distributed")
+    import dask.distributed as distributed  # a dev dependency: its absence must fail, not skip
+
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
         _same(reference, run_experiment(CHAIN, STRATEGIES, n_trials=7, n_steps=12, seed=3, batch_size=3,
