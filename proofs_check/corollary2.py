@@ -21,7 +21,7 @@ from .exact import Instance, coherence_exact, error_probability, map_is_wrong, r
 from .instances import noise_values, random_betas, random_prior, random_signs
 from .result import CheckResult, verdict_of
 from .search import Clock
-from .theorem2 import bounds_at, rate
+from .theorem2 import bound_gaps, bounds_at, rate
 from .witness import evaluator, make_witness
 
 __all__ = ["check", "STATEMENT", "REPAIRED", "readings", "two_readings"]
@@ -97,11 +97,10 @@ def check(rng=None, budget=15.0):
         for reading in READINGS:
             event, const = reading.split(", ")
             P = curves[event]
-            gaps = [bounds_at(f, float(lam), t)[const == "C_0"] - P[t] for t in range(len(P))]
+            gaps, bad = bound_gaps(f, float(lam), P, const == "C_0", 1e-9)
             worst[reading] = min(worst[reading], min(gaps))
-            bad = [t for t, g in enumerate(gaps) if g < -1e-9]
-            if bad and (reading not in found or bad[0] < found[reading][2]):
-                found[reading] = (inst, c_star, bad[0])
+            if bad is not None and (reading not in found or bad < found[reading][2]):
+                found[reading] = (inst, c_star, bad)
     witnesses = {}
     for reading, (inst, c_star, t) in found.items():
         w = make_witness("corollary2", f"Algorithm 2: the event of the reading '{reading}' has probability above the "

@@ -22,7 +22,7 @@ from .result import CheckResult, verdict_of
 from .corollary2 import two_readings
 from .search import Clock
 from .structure import has_constant_action
-from .theorem2 import bounds_at, horizon, rate
+from .theorem2 import bound_gaps, bounds_at, horizon, rate
 from .theorem3 import C_HATS, wrong_in_predicted
 from .witness import evaluator, make_witness
 
@@ -143,11 +143,10 @@ def _run(rng, seconds, repaired, readings):
         for reading in readings:
             event, const = reading.split(", ")
             P = curves[event]
-            gaps = [bounds_at(f, float(lam), t)[const == "C_0"] - P[t] for t in range(len(P))]
+            gaps, bad = bound_gaps(f, float(lam), P, const == "C_0", 1e-9)
             worst[reading] = min(worst[reading], min(gaps))
-            bad = [t for t, g in enumerate(gaps) if g < -1e-9]
-            if bad and (reading not in found or bad[0] < found[reading][3]):
-                found[reading] = (inst, c_star, c_hat, bad[0])
+            if bad is not None and (reading not in found or bad < found[reading][3]):
+                found[reading] = (inst, c_star, c_hat, bad)
     witnesses = {}
     for reading, (inst, c_star, c_hat, t) in found.items():
         w = make_witness("corollary3", f"Algorithm 3 (chat = {c_hat}): the event of '{reading}' exceeds the bound at "

@@ -28,7 +28,7 @@ from .result import CheckResult, verdict_of
 from .search import Clock
 from .witness import evaluator, make_witness
 
-__all__ = ["check", "rate", "error_curve", "bounds_at", "per_step_margin", "sample_theorem2_instance",
+__all__ = ["check", "rate", "error_curve", "bounds_at", "bound_gaps", "per_step_margin", "sample_theorem2_instance",
            "STATEMENT", "REPAIRED", "RULES"]
 
 STATEMENT = ("Theorem 2 / (8): if (X, H) is 1-neighborly and betahat > alpha in update (6), Algorithm 1 has "
@@ -54,6 +54,13 @@ def bounds_at(inst, lam, t):
     decay = (1 - lam) ** t
     p0 = inst.prior[inst.true]
     return inst.K * decay, (1 - p0) / p0 * decay
+
+
+def bound_gaps(inst, lam, P, proved, tol):
+    """``bound(t) - P[t]`` for ``t = 0 .. len(P) - 1`` (the C_0 form when ``proved``), and the
+    first ``t`` where it is below ``-tol`` (``None`` when the bound holds throughout)."""
+    gaps = [bounds_at(inst, lam, t)[proved] - P[t] for t in range(len(P))]
+    return gaps, next((t for t, g in enumerate(gaps) if g < -tol), None)
 
 
 def horizon(inst, lam):
@@ -167,9 +174,8 @@ def _curves(inst, c_star, lam, worst, cor1, rules, clock, kind=None):
         P = error_curve(f, rule, float(c_star), horizon(inst, lam), clock=clock)
         T = len(P) - 1
         for form in ("printed", "proved"):
-            gaps = [bounds_at(f, float(lam), t)[form == "proved"] - P[t] for t in range(T + 1)]
-            bad = [t for t in range(T + 1) if gaps[t] < -worst.tol]
-            t = bad[0] if bad else 0
+            gaps, bad = bound_gaps(f, float(lam), P, form == "proved", worst.tol)
+            t = 0 if bad is None else bad
             worst.add((rule, f"{form} bound, {kind}"), min(gaps), (inst, c_star, t), cost=(t, _size(inst)))
         _corollary1(inst, c_star, lam, P, T, rule, kind, cor1)
 
