@@ -11,9 +11,11 @@ __all__ = [
     "InvalidInputError",
     "AssumptionViolationError",
     "SolverError",
+    "OptionalDependencyError",
     "GBSWarning",
     "AssumptionWarning",
     "ConvergenceWarning",
+    "AxisOrderWarning",
 ]
 
 
@@ -33,6 +35,10 @@ class SolverError(GBSError, RuntimeError):
     """A numerical procedure did not reach a certified answer."""
 
 
+class OptionalDependencyError(GBSError, ImportError):
+    """A feature needs a package of an optional extra that is not installed; the message names the extra."""
+
+
 class GBSWarning(UserWarning):
     """Base class of every warning issued by gbs-theory."""
 
@@ -43,3 +49,7 @@ class AssumptionWarning(GBSWarning):
 
 class ConvergenceWarning(GBSWarning):
     """An iterative procedure stopped before reaching its requested accuracy."""
+
+
+class AxisOrderWarning(GBSWarning):
+    """An array is valid as given but its axes may be in the wrong order (the message says how to fix it)."""

@@ -3,19 +3,25 @@
 Axis order, used throughout gbs-theory: transitions ``P[a, x, y]`` (the probability of
 moving from state ``x`` to state ``y`` under action ``a``), rewards ``r[k, x]`` or
 ``r[k, x, a]`` for a batch of ``K`` reward functions (paper, Section 2;
-``../shared/theory.md``, Section 1).
+docs/theory/setting.md).
 """
 
+import math
 import numbers
+import warnings
+from collections.abc import Mapping, Sequence
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
 
 from ._validation import check_array, check_finite, check_scalar, fail
+from .errors import AxisOrderWarning
 
-__all__ = ["FiniteMDP"]
+__all__ = ["FiniteMDP", "GymnasiumModel"]
 
 _OWNER = "FiniteMDP"
+_NEXT_STATE_LAYOUT = "next_state[x, a] is the state reached from x under a: shape (X, A), rows are states"
 
 
 class FiniteMDP:
@@ -95,7 +101,9 @@ class FiniteMDP:
         Parameters
         ----------
         next_state : array_like of int, shape (X, A)
-            ``next_state[x, a]`` is the state reached from ``x`` under ``a``.
+            ``next_state[x, a]`` is the state reached from ``x`` under ``a``: one row per
+            state, one column per action (the layout of :attr:`next_state`). A table
+            indexed ``[a, x]`` must be transposed first (``table.T``).
         gamma : float
             Discount factor, ``0 <= gamma < 1``.
 
@@ -103,22 +111,129 @@ class FiniteMDP:
         -------
         FiniteMDP
             With ``P[a]`` held as a sparse permutation-like matrix per action.
+
+        Raises
+        ------
+        InvalidInputError
+            If the table is not a non-empty 2-D integer array, or holds a state outside
+            ``range(0, X)``, ``X`` being its number of rows (the message suggests ``.T``
+            when the transposed table would be valid).
+
+        Warns
+        -----
+        AxisOrderWarning
+            When the table has more columns than rows (more actions than states): valid,
+            but also what an ``[a, x]`` table of an MDP with few actions looks like.
+
+        Examples
+        --------
+        >>> mdp = FiniteMDP.from_next_state([[1, 0], [1, 1], [2, 0]], gamma=0.9)  # 3 states, 2 actions
+        >>> mdp.n_states, mdp.n_actions, int(mdp.next_state[2, 1])
+        (3, 2, 0)
         """
         owner = "FiniteMDP.from_next_state"
         arr = np.asarray(next_state)
         if arr.ndim != 2 or arr.shape[0] == 0 or arr.shape[1] == 0:
-            fail("next_state", owner, "have shape (X, A) with X >= 1 and A >= 1", f"shape {arr.shape}")
+            fail("next_state", owner, f"have shape (X, A) with X >= 1 and A >= 1 ({_NEXT_STATE_LAYOUT})",
+                 f"shape {arr.shape}")
         if not np.issubdtype(arr.dtype, np.integer):
             fail("next_state", owner, "contain integers", f"dtype {arr.dtype}")
         n_states, n_actions = arr.shape
         if arr.min() < 0 or arr.max() >= n_states:
             bad = tuple(int(i) for i in np.argwhere((arr < 0) | (arr >= n_states))[0])
-            fail("next_state", owner, f"contain states in range(0, {n_states})",
-                 f"{int(arr[bad])} at index {bad}")
+            hint = ("; its transpose would be valid: if the table is indexed [a, x], pass next_state.T"
+                    if arr.min() >= 0 and arr.max() < n_actions else "")
+            fail("next_state", owner,
+                 f"contain states in range(0, {n_states}), X = {n_states} being its number of rows "
+                 f"({_NEXT_STATE_LAYOUT}){hint}", f"{int(arr[bad])} at index {bad}")
+        if n_actions > n_states:
+            warnings.warn(
+                f"FiniteMDP.from_next_state read a table of {n_states} rows and {n_actions} columns as {n_states} "
+                f"states and {n_actions} actions ({_NEXT_STATE_LAYOUT}); more actions than states is unusual: "
+                f"if the table is indexed [a, x], pass next_state.T.", AxisOrderWarning, stacklevel=2)
         rows = np.arange(n_states)
         ones = np.ones(n_states)
         mats = [sp.csr_array((ones, (rows, arr[:, a])), shape=(n_states, n_states)) for a in range(n_actions)]
         return cls(mats, gamma)
+
+    @classmethod
+    def from_gymnasium(cls, env, gamma, *, atol=1e-10):
+        """Read the model of a Gymnasium environment that exposes it, with its expected reward.
+
+        The toy-text environments (FrozenLake 4x4 and 8x8, slippery or not, CliffWalking,
+        Taxi) publish their dynamics as ``env.unwrapped.P[x][a]``, a list of
+        ``(probability, next_state, reward, terminated)`` entries. From it:
+
+        * ``P[a, x, y]`` sums the probabilities of the entries of ``(x, a)`` leading to
+          ``y`` (the lists may name a next state more than once);
+        * ``reward[x, a] = sum_entries probability * reward``, the expected reward of
+          the transition;
+        * a state entered by a transition with ``terminated = True`` (and positive
+          probability) is *terminal*: the episode ends there, so it is made absorbing,
+          every action staying in it with reward 0. (FrozenLake's holes and goal already
+          are; CliffWalking's goal and Taxi's four delivered-passenger states are not in
+          ``P`` and become so. Taxi also enters those four states by ordinary moves from
+          states where the passenger already sits at its destination, states no episode
+          reaches.)
+
+        Parameters
+        ----------
+        env : gymnasium.Env
+            An environment (wrapped or not) with ``Discrete`` observation and action
+            spaces starting at 0 and the table ``env.unwrapped.P``. Gymnasium itself is
+            not imported.
+        gamma : float
+            Discount factor, ``0 <= gamma < 1`` (Gymnasium's environments have none).
+        atol : float, default 1e-10
+            Tolerance on the sum of the probabilities of each ``P[x][a]``.
+
+        Returns
+        -------
+        GymnasiumModel
+            A named tuple ``(mdp, reward, terminal)``: the :class:`FiniteMDP` (one sparse
+            matrix per action; deterministic when every list has one entry of probability
+            1), the expected reward, read-only of shape (X, A), and the terminal states,
+            a read-only boolean mask of shape (X,). ``mdp, reward, terminal =
+            FiniteMDP.from_gymnasium(env, 0.95)``.
+
+        Raises
+        ------
+        InvalidInputError
+            If the environment has no finite model (no table ``P``, or a space that is not
+            ``Discrete`` from 0), or the table lacks a state or action, has an entry that is
+            not a ``(probability, next_state, reward, terminated)`` tuple, a probability
+            outside ``[0, 1]``, a next state outside ``range(0, X)``, a non-finite reward,
+            or probabilities not summing to 1 within ``atol``.
+
+        Examples
+        --------
+        >>> import gymnasium
+        >>> mdp, reward, terminal = FiniteMDP.from_gymnasium(gymnasium.make("FrozenLake-v1"), 0.95)
+        >>> mdp.dense_transitions()[0, 0].round(3).tolist()[:5], float(reward[14, 2]), terminal.nonzero()[0].tolist()
+        ([0.667, 0.0, 0.0, 0.0, 0.333], 0.3333333333333333, [5, 7, 11, 12, 15])
+        """
+        owner = "FiniteMDP.from_gymnasium"
+        atol = check_scalar(atol, "atol", owner, low=0.0)
+        n_states, n_actions, table = _gymnasium_table(env, owner)
+        action, state, succ, prob, reward, ends = _gymnasium_entries(table, n_states, n_actions, atol, owner)
+        terminal = np.zeros(n_states, dtype=bool)
+        terminal[succ[ends & (prob > 0)]] = True
+        r = np.zeros((n_states, n_actions))
+        np.add.at(r, (state, action), prob * reward)
+        r[terminal] = 0.0
+        keep = ~terminal[state]
+        stay = np.flatnonzero(terminal)
+        mats = []
+        for a in range(n_actions):
+            own = keep & (action == a)
+            rows = np.concatenate([state[own], stay])
+            cols = np.concatenate([succ[own], stay])
+            data = np.concatenate([prob[own], np.ones(stay.size)])
+            mats.append(sp.csr_array((data, (rows, cols)), shape=(n_states, n_states)))
+        mdp = cls(mats, gamma, atol=atol)
+        for a in (r, terminal):
+            a.setflags(write=False)
+        return GymnasiumModel(mdp=mdp, reward=r, terminal=terminal)
 
     def __setattr__(self, name, value):
         if getattr(self, "_frozen", False):
@@ -226,3 +341,83 @@ def _deterministic_successors_sparse(mats):
             return None
         cols.append(m.indices.astype(np.int64))
     return np.ascontiguousarray(np.stack(cols, axis=1))
+
+
+class GymnasiumModel(NamedTuple):
+    """What :meth:`FiniteMDP.from_gymnasium` reads from an environment.
+
+    Attributes
+    ----------
+    mdp : FiniteMDP
+    reward : ndarray of float64, shape (X, A)
+        Expected reward ``r[x, a]`` of a transition from ``x`` under ``a``; 0 in terminal states.
+    terminal : ndarray of bool, shape (X,)
+        States entered by a terminating transition, made absorbing.
+    """
+
+    mdp: "FiniteMDP"
+    reward: np.ndarray
+    terminal: np.ndarray
+
+
+def _env_label(env):
+    spec = getattr(env, "spec", None)
+    return repr(spec.id) if getattr(spec, "id", None) else f"an object of type {type(env).__name__}"
+
+
+def _discrete_size(space):
+    n = getattr(space, "n", None)
+    start = getattr(space, "start", 0)
+    if isinstance(n, numbers.Integral) and n >= 1 and start == 0 and getattr(space, "shape", ()) == ():
+        return int(n)
+    return None
+
+
+def _space_label(space):
+    return repr(space) if _discrete_size(space) is not None else type(space).__name__
+
+
+def _gymnasium_table(env, owner):
+    """``(X, A, env.unwrapped.P)``, or a clear error for an environment without a finite model."""
+    base = getattr(env, "unwrapped", env)
+    obs, act = getattr(base, "observation_space", None), getattr(base, "action_space", None)
+    n_states, n_actions = _discrete_size(obs), _discrete_size(act)
+    table = getattr(base, "P", None)
+    if n_states is None or n_actions is None or not isinstance(table, (Mapping, Sequence)):
+        fail("env", owner, "expose a finite model: Discrete observation and action spaces starting at 0 and the "
+             "table env.unwrapped.P[x][a] = [(probability, next_state, reward, terminated), ...], as the toy-text "
+             "environments (FrozenLake, CliffWalking, Taxi) do",
+             f"{_env_label(env)} with observation space {_space_label(obs)}, action space {_space_label(act)} and "
+             f"{'no table P' if table is None else 'P of type ' + type(table).__name__}")
+    return n_states, n_actions, table
+
+
+def _gymnasium_entries(table, n_states, n_actions, atol, owner):
+    """The flattened table: arrays action, state, next state, probability, reward, terminated."""
+    out = ([], [], [], [], [], [])
+    for x in range(n_states):
+        for a in range(n_actions):
+            name = f"env.unwrapped.P[{x}][{a}]"
+            try:
+                entries = table[x][a]
+            except (KeyError, IndexError, TypeError):
+                fail("env", owner, "have a transition list env.unwrapped.P[x][a] for every state x < "
+                     f"{n_states} and action a < {n_actions}", f"none for P[{x}][{a}]")
+            total = 0.0
+            for entry in entries:
+                if not isinstance(entry, Sequence) or len(entry) != 4:
+                    fail(name, owner, "hold (probability, next_state, reward, terminated) tuples", repr(entry))
+                p, y, r, done = entry
+                if not isinstance(p, numbers.Real) or not 0.0 <= p <= 1.0:
+                    fail(name, owner, "hold probabilities in [0, 1]", repr(p))
+                if isinstance(y, bool) or not isinstance(y, numbers.Integral) or not 0 <= y < n_states:
+                    fail(name, owner, f"hold next states in range(0, {n_states})", repr(y))
+                if not isinstance(r, numbers.Real) or not math.isfinite(r):
+                    fail(name, owner, "hold finite rewards", repr(r))
+                total += p
+                for column, value in zip(out, (a, x, int(y), float(p), float(r), bool(done))):
+                    column.append(value)
+            if abs(total - 1.0) > atol:
+                fail(name, owner, f"hold probabilities summing to 1 (within atol={atol})", f"a sum of {total!r}")
+    dtypes = (np.int64, np.int64, np.int64, np.float64, np.float64, bool)
+    return tuple(np.array(c, dtype=t) for c, t in zip(out, dtypes))

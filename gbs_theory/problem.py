@@ -4,13 +4,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validation import check_index, check_probability_vector
+from ._validation import check_index, check_probability_vector, fail
 from .hypotheses import HypothesisSpace
 from .mdp import FiniteMDP
 from .noise import NoiseModel
 from .solve import as_state_action_rewards
 
-__all__ = ["Problem", "make_problem"]
+__all__ = ["Problem", "make_problem", "PAPER_GAMMA_STAR"]
+
+PAPER_GAMMA_STAR = 0.9
+"""The expert's probability of an optimal answer in the paper's experiments (Section 4), read as eq. (10)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,32 +67,78 @@ class Problem:
                 f"n_hypotheses={hs.n_hypotheses}, n_cells={hs.n_cells})")
 
 
-def make_problem(name, mdp, rewards, prior, true_reward_index, noise, description, *, params=None,
+def make_problem(name, mdp, rewards, *, true_reward_index, prior=None, noise=None, description="", params=None,
                  atol=1e-9, rtol=1e-9):
     """Solve ``mdp`` for every reward, build H, and bundle a :class:`Problem`.
 
     Parameters
     ----------
     name : str
+        The domain's name.
     mdp : FiniteMDP
     rewards : array_like of shape (K_in, X) or (K_in, X, A)
-    prior : array_like of shape (K_in,)
+        The reward sample ``R_rho``.
     true_reward_index : int
-        Row of ``rewards`` that is ``r*``.
-    noise : NoiseModel
-    description : str
+        Row of ``rewards`` that is ``r*`` (keyword-only, like every argument after ``rewards``).
+    prior : array_like of shape (K_in,), optional
+        ``p_0(r_k)``; uniform over the ``K_in`` rewards by default.
+    noise : NoiseModel, optional
+        By default the paper's (Section 4): the aggregated model of eq. (10) with
+        ``gamma* = gammahat = 0.9`` and ``|A|`` actions (docs/theory/claims.md, claim 12).
+    description : str, default ""
     params : dict, optional
+        The parameters that built the instance (for caching and reports).
     atol, rtol : float
         Tie tolerances of the optimal action sets.
+
+    Returns
+    -------
+    Problem
+
+    Raises
+    ------
+    InvalidInputError
+        If ``mdp`` is not a :class:`FiniteMDP`, the rewards do not fit it, the prior is not a
+        probability vector of length ``K_in``, ``true_reward_index`` is not a row of
+        ``rewards``, ``noise`` is not a :class:`NoiseModel`, or ``name`` or ``description``
+        is not a string.
+
+    Examples
+    --------
+    >>> from gbs_theory.mdp import FiniteMDP
+    >>> mdp = FiniteMDP.from_next_state([[0, 1], [0, 1]], gamma=0.9)
+    >>> p = make_problem("two-states", mdp, [[1.0, 0.0], [0.0, 1.0]], true_reward_index=1)
+    >>> p.hypotheses.n_hypotheses, p.true_hypothesis, p.noise.gamma_star
+    (2, 1, 0.9)
     """
     owner = "make_problem"
+    for text, label in ((name, "name"), (description, "description")):
+        if not isinstance(text, str):
+            fail(label, owner, "be a string", repr(text))
+    if not isinstance(mdp, FiniteMDP):
+        fail("mdp", owner, "be a FiniteMDP", f"an object of type {type(mdp).__name__}")
     rewards = np.array(rewards, dtype=np.float64)
     as_state_action_rewards(mdp, rewards, owner=owner)
-    prior = check_probability_vector(prior, "prior", owner, size=rewards.shape[0])
-    k_true = check_index(true_reward_index, "true_reward_index", owner, rewards.shape[0])
+    K = rewards.shape[0]
+    prior = np.full(K, 1.0 / K) if prior is None else _as_prior(prior, K, owner)
+    k_true = check_index(true_reward_index, "true_reward_index", owner, K)
+    if noise is None:
+        noise = NoiseModel.aggregated(PAPER_GAMMA_STAR, n_actions=mdp.n_actions)
+    elif not isinstance(noise, NoiseModel):
+        fail("noise", owner, "be a NoiseModel", f"an object of type {type(noise).__name__}")
     hs = HypothesisSpace.from_mdp(mdp, rewards, prior, atol=atol, rtol=rtol)
     for a in (rewards, prior):
         a.setflags(write=False)
     return Problem(name=name, mdp=mdp, true_reward=rewards[k_true], rewards=rewards, prior=prior,
                    true_reward_index=k_true, hypotheses=hs, true_hypothesis=int(hs.hypothesis_of_input[k_true]),
                    noise=noise, description=description, params=dict(params or {}))
+
+
+def _as_prior(prior, K, owner):
+    """The validated prior: kept bit for bit when it sums to 1 up to the rounding of the sum
+    (``K`` ulps), so that a saved and reloaded problem has the same prior; renormalised otherwise."""
+    given = np.array(prior, dtype=np.float64) if np.ndim(prior) == 1 else None
+    checked = check_probability_vector(prior, "prior", owner, size=K)
+    if given is not None and abs(given.sum() - 1.0) <= K * np.finfo(np.float64).eps:
+        return given
+    return checked

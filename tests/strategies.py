@@ -1,10 +1,13 @@
 """Hypothesis strategies shared by the whole test suite."""
 
+import warnings
+
 import numpy as np
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from gbs_theory import FiniteMDP
+from gbs_theory.errors import AxisOrderWarning
 from gbs_theory.hypotheses import HypothesisSpace
 
 __all__ = ["stochastic_matrices", "finite_mdps", "deterministic_mdps", "sign_tables", "hypothesis_spaces",
@@ -25,6 +28,13 @@ def stochastic_matrices(draw, n_actions, n_states, sparse_rows=True):
     return P / P.sum(axis=2, keepdims=True)
 
 
+def _from_next_state(nxt, gamma):
+    """The tables are drawn (X, A), more actions than states included: no axis order to suspect."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AxisOrderWarning)
+        return FiniteMDP.from_next_state(nxt, gamma)
+
+
 @st.composite
 def finite_mdps(draw, max_states=6, max_actions=3):
     """A small stochastic or deterministic FiniteMDP."""
@@ -33,7 +43,7 @@ def finite_mdps(draw, max_states=6, max_actions=3):
     gamma = draw(st.sampled_from([0.0, 0.5, 0.9, 0.95]))
     if draw(st.booleans()):
         nxt = draw(hnp.arrays(np.int64, (X, A), elements=st.integers(0, X - 1)))
-        return FiniteMDP.from_next_state(nxt, gamma)
+        return _from_next_state(nxt, gamma)
     return FiniteMDP(draw(stochastic_matrices(A, X)), gamma)
 
 
@@ -43,7 +53,7 @@ def deterministic_mdps(draw, max_states=8, max_actions=3):
     A = draw(st.integers(1, max_actions))
     gamma = draw(st.sampled_from([0.0, 0.5, 0.9, 0.95]))
     nxt = draw(hnp.arrays(np.int64, (X, A), elements=st.integers(0, X - 1)))
-    return FiniteMDP.from_next_state(nxt, gamma)
+    return _from_next_state(nxt, gamma)
 
 
 @st.composite

@@ -102,8 +102,8 @@ def _goal_chain():
     x = np.arange(5)
     mdp = FiniteMDP.from_next_state(np.stack([np.maximum(x - 1, 0), np.minimum(x + 1, 4)], axis=1), 0.9)
     rewards = np.array([np.eye(5)[g] * v for g in range(5) for v in (1.0, 2.0)])
-    return make_problem("goal-chain", mdp, rewards, np.full(10, 0.1), 5, NoiseModel.aggregated(0.9, n_actions=2),
-                        "test")
+    return make_problem("goal-chain", mdp, rewards, prior=np.full(10, 0.1), true_reward_index=5,
+                        noise=NoiseModel.aggregated(0.9, n_actions=2), description="test")
 
 
 def test_reward_queries_with_merged_rewards():

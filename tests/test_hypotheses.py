@@ -86,6 +86,7 @@ def test_from_signs_and_from_optimal_sets_agree(signs):
     np.testing.assert_array_equal(a.cell_of_state, b.cell_of_state)
 
 
+@pytest.mark.filterwarnings("ignore::gbs_theory.errors.AxisOrderWarning")  # 2 states, 3 actions, as meant
 def test_from_mdp_resolves_ties_into_sets():
     # Actions 0 and 1 both lead to state 1; action 2 stays. Reward at state 1.
     mdp = FiniteMDP.from_next_state(np.array([[1, 1, 0], [1, 1, 1]]), 0.9)

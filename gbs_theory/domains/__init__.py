@@ -15,6 +15,11 @@ trap       :func:`trap_world`               900      4        deterministic
 driver     :func:`driver`                   16,875   5        deterministic
 grid       :func:`grid_world`               190      4        deterministic
 ========== ================================ ======== ======== ==============
+
+and any Gymnasium environment that exposes its model (the toy-text family), under the
+name ``"gymnasium:<id>"`` (e.g. ``"gymnasium:FrozenLake-v1"``, 16 or 64 states, 4
+actions; ``"gymnasium:Taxi-v4"``, 500 states, 6 actions): :func:`gymnasium_env`, which
+needs the optional ``gym`` extra.
 """
 
 from ..problem import Problem
@@ -22,12 +27,13 @@ from ._rewards import RewardSample, sample_rewards, sparsity_level
 from .chain import chain_world
 from .driver import driver
 from .grid import grid_world
+from .gymnasium_env import GYMNASIUM_PREFIX, gymnasium_domain, gymnasium_env
 from .puddle import puddle_world
 from .random_mdp import random_mdp
 from .trap import trap_world
 
 __all__ = ["Problem", "chain_world", "random_mdp", "puddle_world", "trap_world", "driver", "grid_world",
-           "sample_rewards", "sparsity_level", "RewardSample", "get_domain", "DOMAINS"]
+           "gymnasium_env", "GYMNASIUM_PREFIX", "sample_rewards", "sparsity_level", "RewardSample", "get_domain", "DOMAINS"]
 
 DOMAINS = {
     "chain": chain_world,
@@ -40,9 +46,32 @@ DOMAINS = {
 
 
 def get_domain(name):
-    """The domain constructor registered under ``name`` (see ``DOMAINS``)."""
+    """The domain constructor registered under ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A key of ``DOMAINS``, or ``"gymnasium:<environment id>"`` (e.g.
+        ``"gymnasium:FrozenLake-v1"``) for :func:`gymnasium_env` on that environment.
+
+    Returns
+    -------
+    callable
+        Called with keyword arguments (``rng=...`` and the constructor's own), returns a
+        :class:`Problem`.
+
+    Raises
+    ------
+    InvalidInputError
+        If ``name`` is neither, or names an unregistered Gymnasium environment.
+    OptionalDependencyError
+        For a ``"gymnasium:"`` name when gymnasium is not installed.
+    """
     from .._validation import fail
 
+    if isinstance(name, str) and name.startswith(GYMNASIUM_PREFIX):
+        return gymnasium_domain(name[len(GYMNASIUM_PREFIX):])
     if name not in DOMAINS:
-        fail("name", "get_domain", f"be one of {sorted(DOMAINS)}", repr(name))
+        fail("name", "get_domain", f"be one of {sorted(DOMAINS)} or '{GYMNASIUM_PREFIX}<environment id>'",
+             repr(name))
     return DOMAINS[name]

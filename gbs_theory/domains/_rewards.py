@@ -4,7 +4,7 @@ The paper (Section 4.1) says only: "GBS-IRL is initialized with a set R_rho of 5
 independently generated random rewards. This set always includes the correct reward, r*,
 and the remaining rewards are built to have similar range and sparsity as that of r*.
 The prior probabilities, p_0(r), are proportional to the level of sparsity of each reward
-r." (``../shared/theory.md``, Section 1: ``p_0(r_k) = rho(r_k) / sum_i rho(r_i)``.)
+r." (docs/theory/setting.md: ``p_0(r_k) = rho(r_k) / sum_i rho(r_i)``.)
 
 How :func:`sample_rewards` reads it, for a true reward with ``n`` entries (``n = X`` for a
 state reward ``r(x)``, ``n = X * A`` for a state-action reward ``r(x, a)``) of which

@@ -10,7 +10,7 @@ state (Assumption 1), and ``Q`` differs by exactly 1 between the two actions.
 Neighbouring states ``x, x + 1`` disagree only under ``b = x + 1``, so (X, H) is
 1-neighborly with N = n cells and |H| = n - 1. Without the two constant thresholds
 (``b = 0``, ``b = n``), no hypothesis has one action optimal everywhere, so c* < 1 and
-Theorem 2 applies (``../shared/theory.md``, claim 9).
+Theorem 2 applies (docs/theory/claims.md, claim 9).
 """
 
 import numbers
@@ -80,6 +80,6 @@ def chain_world(n_states=32, *, rng=None, true_boundary=None, beta_star=0.1, bet
     noise = NoiseModel.per_action(beta_star=beta_star, n_actions=2, beta_hat=beta_hat)
     description = (f"Chain of {n} states, actions left/right, deterministic; hypotheses are the {n - 1} interior "
                    f"thresholds (goal between two neighbouring states); true boundary b* = {b_star}; uniform prior.")
-    return make_problem("chain", mdp, rewards, np.full(n - 1, 1.0 / (n - 1)), b_star - 1, noise, description,
+    return make_problem("chain", mdp, rewards, true_reward_index=b_star - 1, noise=noise, description=description,
                         params={"n_states": n, "true_boundary": b_star, "beta_star": beta_star,
                                 "beta_hat": beta_hat, "gamma": gamma})

@@ -4,7 +4,7 @@ A highway seen from above: five lanes, ``0`` the left shoulder, ``1, 2, 3`` the 
 lanes and ``4`` the right shoulder. The agent drives faster than the traffic; other cars
 drive at constant speed in the central lanes. The paper's MDP has
 ``|X| = 16,875 = 5 * 15**3`` states and five actions, "driving the car into each of the
-5 lanes", with deterministic transitions (``../shared/domains.md``). Our reading:
+5 lanes", with deterministic transitions. Our reading:
 
 * **State** ``x = (lane, d_1, d_2, d_3)``: the agent's lane and, for each central lane
   ``j``, the distance slot ``d_j in {0, .., n_slots - 1}`` of that lane's car ahead of the
@@ -119,6 +119,7 @@ def driver(*, rng=None, n_slots=15, n_rewards=500, gamma=0.95, gamma_star=0.9, s
                    f"car of one's central lane; r*(x, a) = -10 crash - 1 shoulder - 0.1 lane change; "
                    f"{n_rewards} state-action rewards of similar range and sparsity, prior proportional to "
                    f"sparsity; discount {gamma}.")
-    return make_problem("driver", mdp, sample.rewards, sample.prior, sample.true_index, noise, description,
+    return make_problem("driver", mdp, sample.rewards, true_reward_index=sample.true_index,
+                        prior=sample.prior, noise=noise, description=description,
                         params={"n_slots": n_slots, "n_rewards": n_rewards, "gamma": gamma,
                                 "gamma_star": gamma_star, "sparsity_factor": sparsity_factor})

@@ -140,6 +140,7 @@ def grid_world(*, rng=None, n_cols=19, n_rows=10, n_rewards=500, shaped=False, g
                       "nearest state r pays), so r* = 1 at the goal and -distance to it elsewhere (same optimal "
                       "policy as the sparse r*; the prior is the sparse rewards')" if shaped else "")
                    + f"; discount {gamma}.")
-    return make_problem("grid", mdp, rewards, sample.prior, sample.true_index, noise, description,
+    return make_problem("grid", mdp, rewards, true_reward_index=sample.true_index,
+                        prior=sample.prior, noise=noise, description=description,
                         params={"n_cols": n_cols, "n_rows": n_rows, "n_rewards": n_rewards, "shaped": bool(shaped),
                                 "gamma": gamma, "gamma_star": gamma_star, "sparsity_factor": sparsity_factor})

@@ -7,7 +7,7 @@ puddles and a goal in the top-right corner; discount 0.95.
   (against ``d``) with probability .06, stays with .24, moves one cell along ``d`` with
   .40, two cells with .24 and three cells with .06; a move that would leave the grid
   stops at the edge (our reading), so the probabilities of targets that coincide add up.
-* **Puddles** (``../shared/domains.md``): the cell centres are mapped onto the unit
+* **Puddles**: the cell centres are mapped onto the unit
   square, ``(u, v) = ((col + .5) / n, 1 - (row + .5) / n)`` (``v`` pointing up), and each
   puddle is Boyan & Moore's capsule of radius 0.1 around a segment, from (0.10, 0.75) to
   (0.45, 0.75) and from (0.45, 0.40) to (0.45, 0.80). Inside a puddle the penalty is
@@ -107,6 +107,7 @@ def puddle_world(*, rng=None, n=20, n_rewards=500, gamma=0.95, gamma_star=0.9, s
                    f"radius 0.1 on the unit square ({n_puddle} cells), penalty -(1 - d/0.1)^2 growing to -1 on the "
                    f"centre line; r* = +1 at the top-right cell (not absorbing); {n_rewards} rewards of similar "
                    f"range and sparsity, prior proportional to sparsity; discount {gamma}.")
-    return make_problem("puddle", mdp, sample.rewards, sample.prior, sample.true_index, noise, description,
+    return make_problem("puddle", mdp, sample.rewards, true_reward_index=sample.true_index,
+                        prior=sample.prior, noise=noise, description=description,
                         params={"n": n, "n_rewards": n_rewards, "gamma": gamma, "gamma_star": gamma_star,
                                 "sparsity_factor": sparsity_factor})

@@ -74,6 +74,7 @@ def random_mdp(n_states=10, n_actions=5, *, rng=None, n_rewards=500, gamma=0.95,
                    f"the {X} states; r* a state reward on {math.ceil(X / 2)} random states, uniform in [-1, 1]; "
                    f"{n_rewards} rewards of similar range and sparsity, prior proportional to sparsity; "
                    f"discount {gamma}.")
-    return make_problem("random", mdp, sample.rewards, sample.prior, sample.true_index, noise, description,
+    return make_problem("random", mdp, sample.rewards, true_reward_index=sample.true_index,
+                        prior=sample.prior, noise=noise, description=description,
                         params={"n_states": X, "n_actions": A, "n_rewards": n_rewards, "gamma": gamma,
                                 "gamma_star": gamma_star, "sparsity_factor": sparsity_factor})

@@ -3,7 +3,7 @@
 A 30 x 30 grid (900 states, 4 deterministic moves; layout of
 :mod:`gbs_theory.domains.grid`) split into 3 x 3 rooms of 10 x 10 cells; the goal is the
 bottom-right cell; discount 0.95; r* = 1 at the goal, 0 elsewhere. The paper shows the
-layout only in its Fig. 6, and no public code exists (``../shared/domains.md``), so the
+layout only in its Fig. 6, and no public code exists, so the
 layout is ours:
 
 * **Rooms** ``(i, j)``, ``i`` the room row from the top, ``j`` the room column from the
@@ -112,6 +112,7 @@ def trap_world(*, rng=None, room=10, n_rewards=500, gamma=0.95, gamma_star=0.9, 
                    f"neighbouring safe room, left only from their bottom-left cell (stepping left or down); r* = 1 at "
                    f"the bottom-right goal (not absorbing), 0 elsewhere; {n_rewards} rewards of similar range and "
                    f"sparsity, prior proportional to sparsity; discount {gamma}.")
-    return make_problem("trap", mdp, sample.rewards, sample.prior, sample.true_index, noise, description,
+    return make_problem("trap", mdp, sample.rewards, true_reward_index=sample.true_index,
+                        prior=sample.prior, noise=noise, description=description,
                         params={"room": room, "n_rewards": n_rewards, "gamma": gamma, "gamma_star": gamma_star,
                                 "sparsity_factor": sparsity_factor})
