@@ -33,7 +33,8 @@ from .random_mdp import random_mdp
 from .trap import trap_world
 
 __all__ = ["Problem", "chain_world", "random_mdp", "puddle_world", "trap_world", "driver", "grid_world",
-           "gymnasium_env", "GYMNASIUM_PREFIX", "sample_rewards", "sparsity_level", "RewardSample", "get_domain", "DOMAINS"]
+           "gymnasium_env", "GYMNASIUM_PREFIX", "sample_rewards", "sparsity_level", "RewardSample", "get_domain",
+           "DOMAINS"]
 
 DOMAINS = {
     "chain": chain_world,

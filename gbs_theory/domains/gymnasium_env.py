@@ -50,9 +50,8 @@ def _check_registered(gymnasium, env_id, owner, name="env_id"):
     try:
         gymnasium.spec(env_id)
     except gymnasium.error.Error as exc:
-        toy = sorted(k for k, s in gymnasium.registry.items() if "toy_text" in str(s.entry_point))
-        fail(name, owner, f"name a registered Gymnasium environment with a finite model, e.g. one of {toy} "
-             f"({exc})", repr(env_id))
+        fail(name, owner, "name a registered Gymnasium environment with a finite model, such as 'FrozenLake-v1', "
+             f"'FrozenLake8x8-v1', 'CliffWalking-v1' or 'Taxi-v4' ({exc})", repr(env_id))
 
 
 def make_gymnasium(env_id, owner="make_gymnasium", **make_kwargs):
@@ -129,7 +128,7 @@ def gymnasium_env(env_id, n_rewards=500, *, rng=None, gamma=0.95, gamma_star=0.9
              repr(env_id))
     sample = sample_rewards(r_star, n_rewards, rng=as_generator(rng), sparsity_factor=sparsity_factor)
     noise = NoiseModel.aggregated(gamma_star, n_actions=mdp.n_actions)
-    values = ", ".join(f"{v:.4g}" for v in np.unique(r_star[r_star != 0]))
+    values = ", ".join(f"{v:.4g}" for v in np.unique(np.round(r_star[r_star != 0], 12)))
     options = ", ".join(f"{k}={v!r}" for k, v in make_kwargs.items())
     description = (f"Gymnasium {env_id}{f' ({options})' if options else ''}: {mdp.n_states} states, "
                    f"{mdp.n_actions} actions, {'deterministic' if mdp.is_deterministic else 'stochastic'} "
