@@ -87,12 +87,17 @@ def save_problem(problem, path):
     Raises
     ------
     InvalidInputError
-        If ``problem`` is not a :class:`Problem` or its ``params`` are not JSON-serialisable.
+        If ``problem`` is not a :class:`Problem`, its name or description holds a NUL
+        character, or its ``params`` are not JSON-serialisable.
     """
     owner = "save_problem"
     if not isinstance(problem, Problem):
         raise InvalidInputError(f"The 'problem' parameter of {owner} must be a Problem; "
                                 f"got an object of type {type(problem).__name__} instead.")
+    for text, label in ((problem.name, "name"), (problem.description, "description")):
+        if "\x00" in text:  # NumPy's unicode arrays drop trailing NULs: the text would not come back
+            raise InvalidInputError(f"The 'problem' parameter of {owner} must have a {label} without NUL "
+                                    f"characters; got {text!r} instead.")
     path = Path(path)
     try:
         params = json.dumps(problem.params, sort_keys=True, default=_json_scalar)

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from gbs_theory import InvalidInputError
+from gbs_theory import FiniteMDP, InvalidInputError
 from gbs_theory.domains import DOMAINS, driver, grid_world, puddle_world, random_mdp, trap_world
 from gbs_theory.domains._rewards import sample_rewards, sparsity_level
 from gbs_theory.domains.driver import driver_mdp, driver_reward
@@ -16,6 +16,7 @@ from gbs_theory.domains.grid import DOWN, LEFT, RIGHT, UP, goal_distances
 from gbs_theory.domains.puddle import puddle_mdp, puddle_reward
 from gbs_theory.domains.trap import trap_mdp
 from gbs_theory.hypotheses import HypothesisSpace
+from gbs_theory.problem import make_problem
 from gbs_theory.solve import optimal_action_sets, q_values, solve_optimal_sets
 
 from .strategies import deterministic_mdps, seeds
@@ -297,3 +298,53 @@ def test_default_size_large(name, X, A):
     assert (p.hypotheses.n_states, p.hypotheses.n_actions, p.rewards.shape[0]) == (X, A, 500)
     alone = HypothesisSpace.from_mdp(p.mdp, p.true_reward[None])
     np.testing.assert_array_equal(alone.state_signs()[0], p.hypotheses.state_signs()[p.true_hypothesis])
+
+
+# ---------------------------------------------------------------- make_problem
+
+def _two_state_mdp():
+    return FiniteMDP.from_next_state([[0, 1], [0, 1]], 0.9)  # action 0 goes to state 0, action 1 to state 1
+
+
+def test_make_problem_defaults_are_a_uniform_prior_and_the_papers_noise():
+    p = make_problem("two", _two_state_mdp(), [[1.0, 0.0], [0.0, 1.0], [0.0, 2.0]], true_reward_index=1)
+    np.testing.assert_array_equal(p.prior, [1 / 3, 1 / 3, 1 / 3])
+    assert (p.noise.model, p.noise.gamma_star, p.noise.gamma_hat, p.noise.n_actions) == ("aggregated", 0.9, 0.9, 2)
+    assert p.description == "" and p.params == {}
+    # Rewards 1 and 2 (state 1 pays) have the same greedy policy: one hypothesis holding 2/3 of the prior.
+    assert p.hypotheses.n_hypotheses == 2 and p.true_hypothesis == 1
+    np.testing.assert_allclose(p.hypotheses.prior, [1 / 3, 2 / 3])
+
+
+def test_make_problem_optional_arguments_are_keyword_only():
+    with pytest.raises(TypeError):
+        make_problem("two", _two_state_mdp(), [[1.0, 0.0]], [1.0], 0)
+    with pytest.raises(TypeError, match="true_reward_index"):
+        make_problem("two", _two_state_mdp(), [[1.0, 0.0]])
+
+
+def test_make_problem_keeps_a_normalised_prior_bit_for_bit_and_renormalises_others():
+    prior = np.random.default_rng(0).dirichlet(np.ones(7))
+    R = np.eye(2)[np.arange(7) % 2]
+    kept = make_problem("two", _two_state_mdp(), R, true_reward_index=0, prior=prior).prior
+    np.testing.assert_array_equal(kept, prior)
+    scaled = make_problem("two", _two_state_mdp(), R, true_reward_index=0, prior=prior * (1 + 1e-10)).prior
+    assert abs(scaled.sum() - 1.0) <= 1e-15
+
+
+@pytest.mark.parametrize("kwargs, pattern", [
+    ({"name": 3}, r"'name' parameter of make_problem must be a string; got 3"),
+    ({"description": None}, r"'description' parameter of make_problem must be a string; got None"),
+    ({"mdp": "grid"}, r"'mdp' parameter of make_problem must be a FiniteMDP; got an object of type str"),
+    ({"noise": 0.9}, r"'noise' parameter of make_problem must be a NoiseModel; got an object of type float"),
+    ({"prior": [0.5, 0.6]}, r"'prior' parameter of make_problem must sum to 1"),
+    ({"prior": [1.0]}, r"'prior' parameter of make_problem must have shape \(2,\)"),
+    ({"true_reward_index": 2}, r"'true_reward_index' parameter of make_problem must satisfy 0 <= true_reward_index <= 1"),
+    ({"rewards": [[1.0, np.nan]]}, r"'rewards' parameter of make_problem must contain only finite values"),
+    ({"rewards": [[1.0, 0.0, 0.0]]}, r"'rewards' parameter of make_problem must have shape \(K, 2\) or \(K, 2, 2\)"),
+])
+def test_make_problem_bad_input(kwargs, pattern):
+    args = {"name": "two", "mdp": _two_state_mdp(), "rewards": [[1.0, 0.0], [0.0, 1.0]], "true_reward_index": 0,
+            **kwargs}
+    with pytest.raises(InvalidInputError, match=pattern):
+        make_problem(args.pop("name"), args.pop("mdp"), args.pop("rewards"), **args)
