@@ -339,7 +339,8 @@ def test_make_problem_keeps_a_normalised_prior_bit_for_bit_and_renormalises_othe
     ({"noise": 0.9}, r"'noise' parameter of make_problem must be a NoiseModel; got an object of type float"),
     ({"prior": [0.5, 0.6]}, r"'prior' parameter of make_problem must sum to 1"),
     ({"prior": [1.0]}, r"'prior' parameter of make_problem must have shape \(2,\)"),
-    ({"true_reward_index": 2}, r"'true_reward_index' parameter of make_problem must satisfy 0 <= true_reward_index <= 1"),
+    ({"true_reward_index": 2},
+     r"'true_reward_index' parameter of make_problem must satisfy 0 <= true_reward_index <= 1"),
     ({"rewards": [[1.0, np.nan]]}, r"'rewards' parameter of make_problem must contain only finite values"),
     ({"rewards": [[1.0, 0.0, 0.0]]}, r"'rewards' parameter of make_problem must have shape \(K, 2\) or \(K, 2, 2\)"),
 ])
