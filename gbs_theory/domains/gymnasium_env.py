@@ -8,6 +8,9 @@ states made absorbing. :func:`gymnasium_env` takes that reward as the expert's r
 samples the other rewards as the paper's domains do
 (:func:`~gbs_theory.domains._rewards.sample_rewards`: similar range and sparsity, prior
 proportional to sparsity), so that the environment can be studied like any other domain.
+As there, the support of a sampled reward is uniform over all state-action pairs, terminal
+states included: a sampled reward may pay where r* cannot (an absorbing state), and then
+has a strict optimal action there, where r* ties them all.
 ``get_domain("gymnasium:FrozenLake-v1")`` resolves to it.
 
 Gymnasium is an optional dependency: ``pip install -e ".[gym]"``. Without it these
