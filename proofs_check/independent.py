@@ -1,0 +1,643 @@
+"""A second, independent evaluation of every witness kind, by brute force in exact rationals.
+
+Why it exists. Every witness that ``proofs_check`` reports is computed by the same code
+that searched for it (:mod:`proofs_check.exact` and the check modules). A bug shared by
+the search and its evaluator would go unseen: the witness would "replay" perfectly and
+still be wrong. This module recomputes both sides of every witness from the definitions
+(see docs/theory/setting.md, docs/theory/algorithms.md and docs/theory/statements.md),
+with code that shares nothing with the search: it imports only the standard library
+(:mod:`fractions`, :mod:`itertools`), never numpy, ``gbs_theory`` or another module of
+``proofs_check``, and every formula is written out again, where possible in another
+form than the search's (for instance ``E[eta]`` as ``p(h*)/p'(h*)`` rather than by
+eq. (16), scores as ``f = 2 delta - 1`` rather than ``sum_h p(h) h``, posteriors by
+explicit Bayes updates rather than agreement counts, game values by enumerating the
+vertices of the LP rather than by an LP solver).
+
+Entry point: :func:`recompute` ``(kind, instance) -> (lhs, rhs, relation)``, for every
+kind in :data:`KINDS`. ``instance`` is the witness's JSON data: a ``signs`` table
+``[k][i][a]`` of +-1 (hypothesis k, cell i, action a), a ``prior`` as fraction strings,
+the index ``true`` of h*, the noise ``gamma_star``, ``beta_star``, ``gamma_hat``,
+``beta_hat`` and the expert's ``model`` (``"per_action"``, eq. 2, or ``"aggregated"``,
+eq. 10), plus kind-specific fields.
+
+Conventions (those fixed by the search side, followed here):
+
+* Expert: per-action model, each action of h*'s optimal set with ``gamma*`` and each other
+  with ``beta*``; aggregated model, total ``gamma*`` spread uniformly over h*'s optimal set
+  and ``beta*`` uniformly over the rest (uniform over all actions when all are optimal).
+* Learner: ``p'(h) ∝ p(h) gammahat`` if the answer is in ``A_h(x)``, ``p(h) betahat``
+  otherwise (updates (6) and (10) alike).
+* ``h_t != h*`` means h* is not the *unique* maximiser of ``p_t``: a tie is an error.
+* Algorithms (rule ``alg1_printed``, ``alg1_repaired``, ``alg2``, ``alg3``): the admissible
+  queries at a belief are, for Algorithm 1, every 1-neighbour pair ``i < j`` with
+  ``W_i > c``, ``W_j > c`` and ``A*_i != A*_j`` (``c = c_t`` as printed, ``c = c*`` repaired),
+  each queried as ``{i: 1/2, j: 1/2}``, and when there is none every cell of
+  ``argmin W``; for Algorithms 2 and 3 every cell of ``argmin W``; Algorithm 3 queries only
+  while ``c_t < chat``. The algorithm picks one admissible query uniformly at random.
+  "Stopped by tau" means Algorithm 3 declined to query at some step ``s < tau``.
+* Corollaries 2-3 read "the condition at t" (``min W(p_t) <= c*``) or "at every step
+  before t" (``min W(p_s) <= c*`` for all ``s < t``), as the witness's ``reading`` says.
+* ``eps`` is eq. (9) (constant noise); ``lambda = eps min((1 - c*)/2, 1/4)`` for Theorem 2
+  and Corollary 1, ``eps (1 - c*)/2`` for Corollaries 2-3.
+* ``a*_i``, h*'s optimal action at cell i (eq. 9's identity, Situations 1-3), needs
+  Assumption 1 there; a witness where h* has several optimal actions in that cell is
+  rejected.
+
+How each kind is computed is stated in the docstring of its function below
+(``_kind_<name>``). Multi-step probabilities (``error_at_t``, ``error_bound``,
+``sample_size``, ``corollary2``, ``corollary3``, ``corollary3_frozen``, ``early_stop``)
+enumerate the whole tree of queries and answers, every branch weighted by the
+algorithm's choice and the expert's answer; the subtree below a node depends only on the
+learner's state (exact posterior, stopped or not, the tracked condition so far) and the
+steps left, so equal subtrees are evaluated once (:func:`probability`). :func:`runs`
+enumerates the same tree without any sharing, for small horizons.
+"""
+
+from fractions import Fraction
+from itertools import combinations
+
+__all__ = ["KINDS", "RULES", "recompute", "Space", "probability", "runs", "query_laws", "game_value"]
+
+RULES = ("alg1_printed", "alg1_repaired", "alg2", "alg3")
+_KINDS = {}
+
+
+def _kind(name):
+    def register(fn):
+        _KINDS[name] = fn
+        return fn
+    return register
+
+
+def recompute(kind, instance):
+    """Both sides of a witness of ``kind`` and the relation its statement asserts between them.
+
+    Returns
+    -------
+    lhs, rhs : Fraction
+    relation : str
+        One of ``"<="``, ``"<"``, ``"=="``, ``">="``, ``">"``, ``"!="``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind`` (the message lists the known ones), or an instance that does
+        not meet the premises its kind needs.
+    """
+    if kind not in _KINDS:
+        raise ValueError(f"Unknown witness kind {kind!r}; the known kinds are {', '.join(sorted(_KINDS))}.")
+    lhs, rhs, relation = _KINDS[kind](instance)
+    return Fraction(lhs), Fraction(rhs), relation
+
+
+# --- the space, the expert and the learner -------------------------------------------------
+
+class Space:
+    """A witness's hypothesis space, prior, target and noise, in Fractions.
+
+    Built from the JSON data of a witness (see the module docstring); the prior must be a
+    probability vector and every ``(h, cell)`` must have an optimal action.
+    """
+
+    def __init__(self, data):
+        self.signs = tuple(tuple(tuple(int(v) for v in row) for row in h) for h in data["signs"])
+        self.K, self.N, self.A = len(self.signs), len(self.signs[0]), len(self.signs[0][0])
+        if any(v not in (-1, 1) for h in self.signs for row in h for v in row) or \
+                any(1 not in row for h in self.signs for row in h):
+            raise ValueError("The 'signs' of the witness must be +-1 with an optimal action per hypothesis and cell.")
+        # A_h(x) as sets: everything below reads the optimal sets, not the signs
+        self.best = tuple(tuple(frozenset(a for a, v in enumerate(row) if v == 1) for row in h) for h in self.signs)
+        self.prior = tuple(Fraction(v) for v in data.get("prior", ()))
+        if self.prior and (len(self.prior) != self.K or sum(self.prior) != 1 or min(self.prior) < 0):
+            raise ValueError(f"The 'prior' of the witness must be a probability vector of length {self.K}.")
+        self.true = int(data.get("true", 0))
+        self.model = data.get("model", "per_action")
+        self.gs, self.bs, self.gh, self.bh = (Fraction(data.get(n, 0)) for n in
+                                              ("gamma_star", "beta_star", "gamma_hat", "beta_hat"))
+
+    def star(self, i):
+        """h*'s optimal set at cell ``i``."""
+        return self.best[self.true][i]
+
+    def a_star(self, i):
+        """h*'s optimal action at cell ``i`` (Assumption 1 there)."""
+        if len(self.star(i)) != 1:
+            raise ValueError(f"h* has {len(self.star(i))} optimal actions at cell {i} of the witness; the statement "
+                             "needs exactly one (Assumption 1).")
+        return next(iter(self.star(i)))
+
+
+def answer_law(sp, i):
+    """``[(a, P*(a | cell i))]`` of the expert (module docstring), zero-probability answers left out."""
+    opt = sp.star(i)
+    if sp.model == "per_action":
+        law = [(a, sp.gs if a in opt else sp.bs) for a in range(sp.A)]
+    elif sp.model == "aggregated":
+        rest = sp.A - len(opt)
+        law = [(a, Fraction(1, sp.A)) for a in range(sp.A)] if rest == 0 else \
+            [(a, sp.gs / len(opt) if a in opt else sp.bs / rest) for a in range(sp.A)]
+    else:
+        raise ValueError(f"The 'model' of the witness must be 'per_action' or 'aggregated'; got {sp.model!r}.")
+    return [(a, q) for a, q in law if q != 0]
+
+
+def bayes(sp, p, i, a):
+    """The posterior after answer ``a`` at cell ``i``: ``p(h) gammahat`` or ``p(h) betahat``, normalised."""
+    joint = [p[k] * (sp.gh if a in sp.best[k][i] else sp.bh) for k in range(sp.K)]
+    evidence = sum(joint)
+    return tuple(w / evidence for w in joint)
+
+
+def mass(sp, p, i, a):
+    """``delta_i(a) = p({h : a in A_h([x]_i)})``."""
+    return sum(p[k] for k in range(sp.K) if a in sp.best[k][i])
+
+
+def f(sp, p, i, a):
+    """``f(p, i, a) = 2 delta_i(a) - 1`` (eq. 14; ``p`` sums to 1)."""
+    return 2 * mass(sp, p, i, a) - 1
+
+
+def W(sp, p, i):
+    """``W(p, [x]_i) = max_a f``."""
+    return max(f(sp, p, i, a) for a in range(sp.A))
+
+
+def predicted(sp, p, i):
+    """``A*(p, [x]_i)``: the actions of largest ``delta_i(a)``."""
+    d = [mass(sp, p, i, a) for a in range(sp.A)]
+    return frozenset(a for a in range(sp.A) if d[a] == max(d))
+
+
+def changes(sp, i, j):
+    """How many hypotheses have different optimal sets at cells i and j (Definition 1)."""
+    return sum(sp.best[k][i] != sp.best[k][j] for k in range(sp.K))
+
+
+def is_k_neighborly(sp, k):
+    """Whether the graph joining k-neighbour cells is connected (Definition 2)."""
+    reached, frontier = {0}, [0]
+    while frontier:
+        i = frontier.pop()
+        for j in range(sp.N):
+            if j not in reached and changes(sp, i, j) <= k:
+                reached.add(j)
+                frontier.append(j)
+    return len(reached) == sp.N
+
+
+def odds(sp, p):
+    """``C = p(H minus h*) / p(h*)`` (Lemma 2)."""
+    return sum(v for k, v in enumerate(p) if k != sp.true) / p[sp.true]
+
+
+def map_wrong(sp, p):
+    """Whether h* fails to be the unique most probable hypothesis."""
+    return any(p[k] >= p[sp.true] for k in range(sp.K) if k != sp.true)
+
+
+def query_laws(sp, p, rule, c_star=None, c_hat=None):
+    """Every query law ``{cell: probability}`` the rule admits at belief ``p``; ``[]`` when Algorithm 3 stops."""
+    w = [W(sp, p, i) for i in range(sp.N)]
+    c_t = min(w)
+    lowest = [{i: Fraction(1)} for i in range(sp.N) if w[i] == c_t]
+    if rule == "alg3":
+        return lowest if c_t < c_hat else []
+    if rule == "alg2":
+        return lowest
+    if rule not in ("alg1_printed", "alg1_repaired"):
+        raise ValueError(f"The 'rule' of the witness must be one of {RULES}; got {rule!r}.")
+    c = c_t if rule == "alg1_printed" else c_star
+    half = Fraction(1, 2)
+    pairs = [{i: half, j: half} for i, j in combinations(range(sp.N), 2)
+             if changes(sp, i, j) <= 1 and w[i] > c and w[j] > c and predicted(sp, p, i) != predicted(sp, p, j)]
+    return pairs or lowest
+
+
+def expect(sp, p, law, g):
+    """``E[g(p')]`` when the cell is drawn from ``law`` and the expert answers."""
+    return sum(q * pa * g(bayes(sp, p, i, a)) for i, q in law.items() for a, pa in answer_law(sp, i))
+
+
+# --- the tree of queries and answers -------------------------------------------------------
+
+def probability(sp, rule, horizon, event, *, c_star=None, c_hat=None, track=None):
+    """``P[event(p_T, stopped_T, ok_T)]`` at ``T = horizon``, over the whole tree of queries and answers.
+
+    ``ok_T`` says whether ``track(p_s)`` held for every ``s < T`` (True without ``track``);
+    ``stopped_T`` whether Algorithm 3 declined to query at some ``s < T``. A node's subtree
+    depends only on ``(p, stopped, ok, steps left)``, so each such subtree is evaluated once.
+    """
+    memo = {}
+
+    def value(p, stopped, ok, left):
+        if left == 0:
+            return Fraction(int(bool(event(p, stopped, ok))))
+        key = (p, stopped, ok, left)
+        if key not in memo:
+            ok_next = ok and (track is None or bool(track(p)))
+            laws = [] if stopped else query_laws(sp, p, rule, c_star, c_hat)
+            if not laws:
+                memo[key] = value(p, True, ok_next, left - 1)
+            else:
+                memo[key] = sum(expect(sp, p, law, lambda q: value(q, False, ok_next, left - 1))
+                                for law in laws) / len(laws)
+        return memo[key]
+
+    return value(sp.prior, False, True, horizon)
+
+
+def runs(sp, rule, horizon, *, c_star=None, c_hat=None):
+    """Every run of ``horizon`` steps, one by one, with no sharing between branches.
+
+    Yields
+    ------
+    weight : Fraction
+        The probability of the run (the algorithm's choices and the expert's answers).
+    beliefs : tuple
+        ``p_0, ..., p_horizon``.
+    stopped : tuple of bool
+        ``stopped_t`` for ``t = 0 .. horizon`` (Algorithm 3 declined to query before t).
+    """
+    def grow(weight, beliefs, stopped):
+        if len(beliefs) == horizon + 1:
+            yield weight, beliefs, stopped
+            return
+        p = beliefs[-1]
+        laws = [] if stopped[-1] else query_laws(sp, p, rule, c_star, c_hat)
+        if not laws:
+            yield from grow(weight, beliefs + (p,), stopped + (True,))
+            return
+        for law in laws:
+            for i, q in law.items():
+                for a, pa in answer_law(sp, i):
+                    yield from grow(weight * q * pa / len(laws), beliefs + (bayes(sp, p, i, a),), stopped + (False,))
+
+    yield from grow(Fraction(1), (sp.prior,), (False,))
+
+
+# --- zero-sum games by vertex enumeration ---------------------------------------------------
+
+def _solve(M, b):
+    """The solution of the square system ``M x = b`` (Gauss-Jordan in Fractions), or None if singular."""
+    n = len(M)
+    rows = [list(M[r]) + [b[r]] for r in range(n)]
+    for c in range(n):
+        pivot = next((r for r in range(c, n) if rows[r][c] != 0), None)
+        if pivot is None:
+            return None
+        rows[c], rows[pivot] = rows[pivot], rows[c]
+        head = rows[c][c]
+        rows[c] = [v / head for v in rows[c]]
+        for r in range(n):
+            if r != c and rows[r][c] != 0:
+                factor = rows[r][c]
+                rows[r] = [v - factor * u for v, u in zip(rows[r], rows[c])]
+    return [rows[r][n] for r in range(n)]
+
+
+def _upper_value(M):
+    """``min_{mu in simplex} max_r (M mu)_r`` over the vertices of the LP.
+
+    A vertex with support S has |S| active rows T: ``(M mu)_T = v``, ``sum mu_S = 1`` is a
+    square system; every non-negative solution gives the upper bound ``max_r (M mu)_r``, and
+    the optimal vertex is among them.
+    """
+    rows = list(dict.fromkeys(tuple(Fraction(v) for v in r) for r in M))
+    C = len(rows[0])
+    best = None
+    for s in range(1, C + 1):
+        for S in combinations(range(C), s):
+            for T in combinations(range(len(rows)), s):
+                sol = _solve([[rows[t][c] for c in S] + [Fraction(-1)] for t in T] + [[Fraction(1)] * s + [Fraction(0)]],
+                             [Fraction(0)] * s + [Fraction(1)])
+                if sol is None or min(sol[:s]) < 0:
+                    continue
+                mu = dict(zip(S, sol[:s]))
+                v = max(sum(r[c] * x for c, x in mu.items()) for r in rows)
+                best = v if best is None else min(best, v)
+    return best
+
+
+def game_value(M):
+    """The value ``min_mu max_r (M mu)_r`` of the zero-sum game ``M`` (rows r, columns c), exactly.
+
+    Both the minimiser's value and the maximiser's (``max_q min_c (q^T M)_c``) are
+    enumerated; they must agree (minimax theorem), which certifies the enumeration.
+    """
+    upper = _upper_value(M)
+    lower = -_upper_value([[-M[r][c] for r in range(len(M))] for c in range(len(M[0]))])
+    if upper != lower:
+        raise ArithmeticError(f"The game's two values differ ({lower} < {upper}): the enumeration is wrong.")
+    return upper
+
+
+def coherence(sp):
+    """``c* = max_a min_mu max_h sum_i h([x]_i, a) mu_i`` (Lemma 1), exactly."""
+    return max(game_value([[sp.signs[k][i][a] for i in range(sp.N)] for k in range(sp.K)]) for a in range(sp.A))
+
+
+def nowak(sp, action=1):
+    """Nowak's coherence ``min_mu max_h |sum_i h([x]_i, action) mu_i|``: the game with rows ``+-h``."""
+    return game_value([[s * sp.signs[k][i][action] for i in range(sp.N)] for k in range(sp.K) for s in (1, -1)])
+
+
+def constant_action(sp):
+    """Whether some hypothesis has one action optimal in every cell."""
+    return any(set.intersection(*(set(cell) for cell in h)) for h in sp.best)
+
+
+# --- rates and bounds ------------------------------------------------------------------------
+
+def epsilon(sp):
+    """Eq. (9): ``gamma* (gammahat - betahat)/gammahat + beta* (betahat - gammahat)/betahat``."""
+    return sp.gs * (sp.gh - sp.bh) / sp.gh + sp.bs * (sp.bh - sp.gh) / sp.bh
+
+
+def rate(sp, c_star, statement="theorem2"):
+    """``lambda``: ``eps min((1 - c*)/2, 1/4)`` (Theorem 2, Corollary 1) or ``eps (1 - c*)/2`` (Corollaries 2-3)."""
+    half = (1 - c_star) / 2
+    if statement in ("theorem2", "corollary1"):
+        return epsilon(sp) * min(half, Fraction(1, 4))
+    if statement in ("corollary2", "corollary3"):
+        return epsilon(sp) * half
+    raise ValueError(f"The 'statement' of the witness must be theorem2, corollary1, corollary2 or corollary3; "
+                     f"got {statement!r}.")
+
+
+def bound(sp, lam, t, const):
+    """``|H| (1 - lambda)^t`` (``const = "|H|"``) or ``C_0 (1 - lambda)^t`` (``const = "C_0"``)."""
+    head = {"|H|": Fraction(sp.K), "C_0": odds(sp, sp.prior)}[const]
+    return head * (1 - lam) ** t
+
+
+def low(sp, c_star):
+    """The condition of Corollaries 2-3: ``min_i W(p, [x]_i) <= c*``."""
+    return lambda p: min(W(sp, p, i) for i in range(sp.N)) <= c_star
+
+
+def wrong_action(sp, p, i, c_hat):
+    """Some action with ``f(p, i, a) > chat`` (in ``A_chat``) is not optimal for h* at cell i."""
+    return any(f(sp, p, i, a) > c_hat for a in range(sp.A) if a not in sp.star(i))
+
+
+def reading(sp, rule, data, wrong, c_star, c_hat=None):
+    """The probability of a corollary's event at ``t``, by its ``reading`` ("at t" or "every step")."""
+    where, const = data["reading"].split(", ")
+    cond = low(sp, c_star)
+    if where == "at t":
+        event = lambda p, stopped, ok: wrong(p) and cond(p)  # noqa: E731
+    elif where == "every step":
+        event = lambda p, stopped, ok: wrong(p) and ok  # noqa: E731
+    else:
+        raise ValueError(f"The 'reading' of the witness must start with 'at t' or 'every step'; got {where!r}.")
+    return probability(sp, rule, data["t"], event, c_star=c_star, c_hat=c_hat, track=cond), const
+
+
+def _fr(data, name):
+    return Fraction(data[name])
+
+
+# --- the kinds ---------------------------------------------------------------------------------
+
+@_kind("coherence_vs_nowak")
+def _kind_coherence_vs_nowak(data):
+    """c* against Nowak's coherence (action 1), both exact game values; relation from the witness."""
+    sp = Space(data)
+    return coherence(sp), nowak(sp), data["relation"]
+
+
+@_kind("coherence_sign")
+def _kind_coherence_sign(data):
+    """c* (exact) against 0, ``<``."""
+    return coherence(Space(data)), 0, "<"
+
+
+@_kind("coherence_one")
+def _kind_coherence_one(data):
+    """c* (exact) against 1: ``==`` if some hypothesis has an action optimal in every cell, else ``<``."""
+    sp = Space(data)
+    return coherence(sp), 1, "==" if constant_action(sp) else "<"
+
+
+@_kind("error_at_t")
+def _kind_error_at_t(data):
+    """Algorithm 1 as printed: ``P[h_t != h*]`` at ``t`` against its value at ``t0``; relation from the witness."""
+    sp = Space(data)
+    wrong = lambda p, stopped, ok: map_wrong(sp, p)  # noqa: E731
+    return probability(sp, "alg1_printed", data["t"], wrong), probability(sp, "alg1_printed", data["t0"], wrong), \
+        data["relation"]
+
+
+def _worst_ratio(sp, rule, c_star=None):
+    """``max over admissible laws of E[C_1 | F_0] / C_0`` at ``p_0`` = the prior."""
+    c0 = odds(sp, sp.prior)
+    return max(expect(sp, sp.prior, law, lambda q: odds(sp, q)) for law in query_laws(sp, sp.prior, rule, c_star)) / c0
+
+
+@_kind("ratio_near_vertex")
+def _kind_ratio_near_vertex(data):
+    """``(1 - max E[C_1 | F_0]/C_0) / eps`` over Algorithm 1's (printed) admissible queries, against ``s``, ``<=``."""
+    sp = Space(data)
+    return (1 - _worst_ratio(sp, "alg1_printed")) / epsilon(sp), _fr(data, "s"), "<="
+
+
+@_kind("corollary2")
+def _kind_corollary2(data):
+    """Algorithm 2: ``P[h_t != h*`` and the condition (by the reading)] against the reading's bound, ``<=``."""
+    sp = Space(data)
+    c_star = _fr(data, "c_star")
+    P, const = reading(sp, "alg2", data, lambda p: map_wrong(sp, p), c_star)
+    return P, bound(sp, rate(sp, c_star, "corollary2"), data["t"], const), "<="
+
+
+def _some_wrong_action(sp, c_hat):
+    return lambda p: any(wrong_action(sp, p, i, c_hat) for i in range(sp.N))
+
+
+@_kind("corollary3")
+def _kind_corollary3(data):
+    """Algorithm 3: ``P[`` a non-optimal action in some ``A_chat`` and the condition (by the reading)] against the bound."""
+    sp = Space(data)
+    c_star, c_hat = _fr(data, "c_star"), _fr(data, "c_hat")
+    P, const = reading(sp, "alg3", data, _some_wrong_action(sp, c_hat), c_star, c_hat)
+    return P, bound(sp, rate(sp, c_star, "corollary3"), data["t"], const), "<="
+
+
+@_kind("corollary3_frozen")
+def _kind_corollary3_frozen(data):
+    """``P[`` stopped by tau, ``min W <= c*`` and a non-optimal action in some ``A_chat`` at ``p_tau]`` against
+    ``|H| (1 - lambda)^t``, ``<=``."""
+    sp = Space(data)
+    c_star, c_hat = _fr(data, "c_star"), _fr(data, "c_hat")
+    cond, wrong = low(sp, c_star), _some_wrong_action(sp, c_hat)
+    q = probability(sp, "alg3", data["tau"], lambda p, stopped, ok: stopped and cond(p) and wrong(p), c_hat=c_hat)
+    return q, bound(sp, rate(sp, c_star, "corollary3"), data["t"], "|H|"), "<="
+
+
+def _expected_eta(sp, p, i):
+    """``E[eta | F_t, x = [x]_i]`` with ``eta = p_t(h*) / p_{t+1}(h*)`` (Lemma 2), answers enumerated."""
+    return expect(sp, p, {i: Fraction(1)}, lambda q: p[sp.true] / q[sp.true])
+
+
+def _miss_star(sp, p, i):
+    """``1 - delta_i(a*)``."""
+    return 1 - mass(sp, p, i, sp.a_star(i))
+
+
+@_kind("eta_printed_factor")
+def _kind_eta_printed_factor(data):
+    """``E[eta]`` against ``1 - (1 - delta(a*)) (gamma* - beta*)(gamma*/gammahat - beta*/betahat)``, ``==``."""
+    sp, i = Space(data), data["cell"]
+    factor = (sp.gs - sp.bs) * (sp.gs / sp.gh - sp.bs / sp.bh)
+    return _expected_eta(sp, sp.prior, i), 1 - _miss_star(sp, sp.prior, i) * factor, "=="
+
+
+@_kind("eta_identity")
+def _kind_eta_identity(data):
+    """``E[eta]`` against ``1 - (1 - delta(a*)) eps`` with eps of eq. (9), ``==``."""
+    sp, i = Space(data), data["cell"]
+    return _expected_eta(sp, sp.prior, i), 1 - _miss_star(sp, sp.prior, i) * epsilon(sp), "=="
+
+
+@_kind("one_step_odds")
+def _kind_one_step_odds(data):
+    """``E[C_1 | F_0, x_1 = cell]`` (answers enumerated) against ``C_0``, ``<=``."""
+    sp = Space(data)
+    return expect(sp, sp.prior, {data["cell"]: Fraction(1)}, lambda q: odds(sp, q)), odds(sp, sp.prior), "<="
+
+
+@_kind("tie")
+def _kind_tie(data):
+    """``1[p_0(h*) < 1/2]`` against ``1[h_0 != h*]`` with ties counted as errors, ``>=``."""
+    sp = Space(data)
+    return int(sp.prior[sp.true] < Fraction(1, 2)), int(map_wrong(sp, sp.prior)), ">="
+
+
+@_kind("normalisation")
+def _kind_normalisation(data):
+    """The per-action expert's total mass ``gamma* + (m - 1) beta*`` against 1, ``==``."""
+    return _fr(data, "gamma_star") + sum(_fr(data, "beta_star") for _ in range(int(data["m"]) - 1)), 1, "=="
+
+
+@_kind("eq11_order")
+def _kind_eq11_order(data):
+    """The log-weights ``sign (u - r)^2`` (times sigmahat) of the nearer and the farther reward, ``>=``."""
+    u, s = _fr(data, "u"), _fr(data, "sign")
+    return s * (u - _fr(data, "near")) * (u - _fr(data, "near")), s * (u - _fr(data, "far")) * (u - _fr(data, "far")), \
+        ">="
+
+
+@_kind("eq11_mass")
+def _kind_eq11_mass(data):
+    """The printed kernel is >= 1, so divided by ``Z`` its mass on an interval of length ``2L`` is >= ``2L/Z``; ``<= 1``."""
+    return (_fr(data, "L") + _fr(data, "L")) / _fr(data, "Z"), 1, "<="
+
+
+def _error_at(sp, rule, c_star, t):
+    return probability(sp, rule, t, lambda p, stopped, ok: map_wrong(sp, p), c_star=c_star)
+
+
+@_kind("error_bound")
+def _kind_error_bound(data):
+    """``P[h_t != h*]`` of the rule against ``|H| (1 - lambda)^t`` (``form`` printed) or ``C_0 (1 - lambda)^t``."""
+    sp, c_star, t = Space(data), _fr(data, "c_star"), data["t"]
+    const = {"printed": "|H|", "proved": "C_0"}[data["form"]]
+    return _error_at(sp, data["rule"], c_star, t), \
+        bound(sp, rate(sp, c_star, data.get("statement", "theorem2")), t, const), "<="
+
+
+@_kind("sample_size")
+def _kind_sample_size(data):
+    """Corollary 1: ``P[h_t != h*]`` of the rule at the witness's ``t`` against ``delta``, ``<``."""
+    sp = Space(data)
+    return _error_at(sp, data["rule"], _fr(data, "c_star"), data["t"]), _fr(data, "delta"), "<"
+
+
+@_kind("per_step")
+def _kind_per_step(data):
+    """``max over admissible laws of E[C_1 | F_0] / C_0`` against ``1 - lambda`` (Theorem 2's lambda), ``<=``."""
+    sp, c_star = Space(data), _fr(data, "c_star")
+    return _worst_ratio(sp, data["rule"], c_star), 1 - rate(sp, c_star), "<="
+
+
+def _lemma1_premises(data):
+    sp, c_star, k = Space(data), _fr(data, "c_star"), int(data["k"])
+    exact = coherence(sp)
+    if c_star != exact:
+        raise ValueError(f"The 'c_star' of the witness must be the space's coherence {exact}; got {c_star}.")
+    if not is_k_neighborly(sp, k):
+        raise ValueError(f"The space of the witness is not {k}-neighborly.")
+    return sp, c_star, k
+
+
+@_kind("lemma1")
+def _kind_lemma1(data):
+    """``max(c* - min W, max over k-neighbour pairs with different A* of min(W_i, W_j) - c*)`` against 0, ``>=``.
+
+    The first term is non-negative iff alternative 1 of Lemma 1 holds, the second iff
+    alternative 2 does. ``c*`` must be the space's coherence and the space k-neighborly.
+    """
+    sp, c_star, k = _lemma1_premises(data)
+    p = sp.prior
+    w = [W(sp, p, i) for i in range(sp.N)]
+    margins = [c_star - min(w)] + [min(w[i], w[j]) - c_star for i, j in combinations(range(sp.N), 2)
+                                   if changes(sp, i, j) <= k and predicted(sp, p, i) != predicted(sp, p, j)]
+    return max(margins), 0, ">="
+
+
+@_kind("lemma1_step")
+def _kind_lemma1_step(data):
+    """The number of triples ``(i, j, a)``, ``i != j`` k-neighbours, ``f(i, a) > c*``, ``f(j, a) < -c*``, with
+    ``A*(i) = A*(j)`` (the proof says "which implies A* differ"), against 0, ``==``."""
+    sp, c_star, k = _lemma1_premises(data)
+    p = sp.prior
+    return sum(1 for i in range(sp.N) for j in range(sp.N) for a in range(sp.A)
+               if i != j and changes(sp, i, j) <= k and f(sp, p, i, a) > c_star and f(sp, p, j, a) < -c_star
+               and predicted(sp, p, i) == predicted(sp, p, j)), 0, "=="
+
+
+@_kind("situation_bound")
+def _kind_situation_bound(data):
+    """``E[eta]`` of the pair query ``{i: 1/2, j: 1/2}`` against Situation 1, 2 or 3's constant, ``<=``.
+
+    The situation counts the pair's cells where ``A*(p, .)`` is exactly ``{a*}``: one is
+    Situation 1 (``1 - eps/4``), none Situation 2 (``1 - eps/2``), both Situation 3
+    (``1 - (eps/2)(1 - p(h*))``).
+    """
+    sp = Space(data)
+    i, j = data["pair"]
+    p = sp.prior
+    eta = (_expected_eta(sp, p, i) + _expected_eta(sp, p, j)) / 2
+    hits = sum(predicted(sp, p, c) == {sp.a_star(c)} for c in (i, j))
+    eps = epsilon(sp)
+    constant = {1: 1 - eps / 4, 0: 1 - eps / 2, 2: 1 - eps / 2 * (1 - p[sp.true])}[hits]
+    return eta, constant, "<="
+
+
+@_kind("situation3_step")
+def _kind_situation3_step(data):
+    """``h(i, a*_i) + h(j, a*_j)`` for the witness's hypothesis h; the proof says 0."""
+    sp = Space(data)
+    i, j = data["pair"]
+    h = sp.best[data["hypothesis"]]
+    return sum(1 if sp.a_star(c) in h[c] else -1 for c in (i, j)), 0, "=="
+
+
+@_kind("early_stop")
+def _kind_early_stop(data):
+    """``P[`` Algorithm 3 stopped by tau with a non-optimal action in ``A_chat(p_tau, cell)]`` against 0, ``<=``."""
+    sp, c_hat = Space(data), _fr(data, "c_hat")
+    return probability(sp, "alg3", data["tau"], lambda p, stopped, ok: stopped and wrong_action(sp, p, data["cell"],
+                                                                                              c_hat), c_hat=c_hat), 0, "<="
+
+
+@_kind("theorem3_odds")
+def _kind_theorem3_odds(data):
+    """The proof's ``C_0 = (eps - p_0(h*))/p_0(h*)`` with ``eps = 1 - chat``, against 0, ``>=``."""
+    sp = Space(data)
+    p_star = sp.prior[sp.true]
+    return (1 - _fr(data, "c_hat")) / p_star - 1, 0, ">="
+
+
+KINDS = tuple(sorted(_KINDS))
