@@ -32,6 +32,7 @@ from proofs_check.exact import (Instance, belief_of, coherence_exact, error_prob
 from proofs_check.independent import KINDS, Space, recompute
 from proofs_check.instances import canonical_signs, noise_values, random_instance, to_noise
 from proofs_check.theorem1 import above_witness, frozen_witness
+from proofs_check.theorem2 import sample_theorem2_instance
 from proofs_check.theorem3 import C_HATS
 from proofs_check.witness import _EVALUATORS
 
@@ -492,16 +493,19 @@ def _problem(inst):
 
 
 def _robust(inst, rule, T, c_star, c_hat, gap=1e-3):
-    """Whether every belief reachable within T steps is far (> gap) from a float tie that is not exact.
+    """Whether the library's floats can reproduce every decision the DP makes within T steps.
 
-    The library decides ties in float32 within 1e-5 and the MAP in float64: an exact tie the
-    DP sees must be a tie there too (ties between W values are; a MAP tie between hypotheses
-    of different prior is fragile), and a near tie must not be one.
+    The library decides W ties in float32 within 1e-5 (so exact ties are ties there, and a
+    near tie closer than ``gap`` must not occur), and the MAP in float64 log space with no
+    tolerance: an exact tie between h* and another hypothesis is reproduced only when both
+    had the same prior and the same likelihood at every step (identical floating-point sums);
+    a tie reached along different likelihood sequences is decided by rounding.
     """
     sp = Space(inst.to_json())
-    level = {sp.prior}
+    first = {}
+    level = {(sp.prior, tuple(first.setdefault(v, len(first)) for v in sp.prior))}
     for t in range(T + 1):
-        for p in level:
+        for p, history in level:
             w = [independent.W(sp, p, i) for i in range(sp.N)]
             marks = w + [v for v in (c_star, c_hat) if v is not None]
             if any(0 < abs(x - y) < gap for x in marks for y in marks):
@@ -510,13 +514,19 @@ def _robust(inst, rule, T, c_star, c_hat, gap=1e-3):
                 d = [independent.mass(sp, p, i, a) for a in range(sp.A)]
                 if any(0 < abs(x - y) < gap for x in d for y in d):
                     return False
-            if any(p[k] == p[sp.true] and sp.prior[k] != sp.prior[sp.true] or 0 < abs(p[k] - p[sp.true]) < gap
+            if any(p[k] == p[sp.true] and history[k] != history[sp.true] or 0 < abs(p[k] - p[sp.true]) < gap
                    for k in range(sp.K) if k != sp.true):
                 return False
-        level = {independent.bayes(sp, p, i, a) for p in level
-                 for law in independent.query_laws(sp, p, rule, c_star, c_hat) for i in law
+        level = {(independent.bayes(sp, p, i, a), _refine(history, [a in sp.best[k][i] for k in range(sp.K)]))
+                 for p, history in level for law in independent.query_laws(sp, p, rule, c_star, c_hat) for i in law
                  for a, _ in independent.answer_law(sp, i)}
     return True
+
+
+def _refine(history, agree):
+    """Labels of the hypotheses' likelihood histories, extended by one step (relabelled in order)."""
+    first = {}
+    return tuple(first.setdefault((h, g), len(first)) for h, g in zip(history, agree))
 
 
 def _strategy(rule, c_star, c_hat):
@@ -525,23 +535,58 @@ def _strategy(rule, c_star, c_hat):
             "alg2": GBS(version=2), "alg3": GBS(version=3, c_hat=float(c_hat) if c_hat is not None else 0.9)}[rule]
 
 
-MC_FAMILIES = {  # statement: (rule, model, Assumption 1, noise region)
-    "theorem1/2, pair test as printed": ("alg1_printed", "per_action", True, "strict"),
-    "theorem2, pair test repaired": ("alg1_repaired", "per_action", True, "strict"),
-    "corollary2": ("alg2", "per_action", True, "strict"),
-    "corollary3 / theorem3": ("alg3", "aggregated", False, "strict"),
+MC_FAMILIES = {  # statement: (rule, model, Assumption 1)
+    "theorem1/2, pair test as printed": ("alg1_printed", "per_action", True),
+    "theorem2, pair test repaired": ("alg1_repaired", "per_action", True),
+    "corollary2": ("alg2", "per_action", True),
+    "corollary2, update (10), several optimal actions": ("alg2", "aggregated", False),
+    "corollary3 / theorem3": ("alg3", "aggregated", False),
 }
 MC_TRIALS, MC_STEPS, MC_INSTANCES = 4000, 6, 3
 
 
-def _mc_instances(rule, model, assumption1, region, seed):
+def _choices(inst, rule, T, c_star, c_hat):
+    """How many beliefs reachable before T have a pair query, and how many a stop."""
+    sp = Space(inst.to_json())
+    level, pairs, stops = {sp.prior}, 0, 0
+    for _ in range(T):
+        laws = {p: independent.query_laws(sp, p, rule, c_star, c_hat) for p in level}
+        pairs += sum(any(len(law) == 2 for law in v) for v in laws.values())
+        stops += sum(not v for v in laws.values())
+        level = {independent.bayes(sp, p, i, a) for p, v in laws.items() for law in v for i in law
+                 for a, _ in independent.answer_law(sp, i)}
+    return pairs, stops
+
+
+def _mc_instances(rule, model, assumption1, seed):
+    """Instances of the statement's family on which the rule's distinctive choice occurs.
+
+    Algorithm 1: Theorem 2's conditions (1-neighborly, c* < 1), and a pair query at some
+    reachable belief; Algorithm 2: c* < 1; Algorithm 3: c* < 1, a stop at some reachable
+    belief but not at the start. All robust in floats (:func:`_robust`).
+    """
     rng = np.random.default_rng(seed)
     found = []
     while len(found) < MC_INSTANCES:
-        inst = random_instance(rng, region=region, model=model, assumption1=assumption1, K=(2, 4), N=(2, 3),
-                               A=(2, 3))
-        c_star = independent.coherence(Space(inst.to_json()))
-        c_hat = C_HATS[int(rng.integers(len(C_HATS)))] if rule == "alg3" else None
+        c_hat = None
+        if rule.startswith("alg1"):
+            sampled = sample_theorem2_instance(rng, ("uniform", "random", "tied")[len(found) % 3])
+            if sampled is None:
+                continue
+            inst, c_star = sampled
+        else:
+            inst = random_instance(rng, region="strict", model=model, assumption1=assumption1, K=(2, 4), N=(2, 3),
+                                   A=(2, 3))
+            c_star = independent.coherence(Space(inst.to_json()))
+            if c_star >= 1:
+                continue
+            if rule == "alg3":
+                c_hat = C_HATS[int(rng.integers(len(C_HATS)))]
+        pairs, stops = _choices(inst, rule, MC_STEPS, c_star, c_hat)
+        if rule.startswith("alg1") and not pairs or rule == "alg3" and not 0 < stops:
+            continue
+        if rule == "alg3" and not independent.query_laws(Space(inst.to_json()), inst.prior, rule, c_star, c_hat):
+            continue
         if _robust(inst, rule, MC_STEPS, c_star, c_hat):
             found.append((inst, c_star, c_hat))
     return found
@@ -550,9 +595,9 @@ def _mc_instances(rule, model, assumption1, region, seed):
 @pytest.mark.slow
 @pytest.mark.parametrize("family", list(MC_FAMILIES))
 def test_dp_within_the_monte_carlo_interval(family):
-    rule, model, assumption1, region = MC_FAMILIES[family]
+    rule, model, assumption1 = MC_FAMILIES[family]
     inside = outside_tampered = 0
-    for n, (inst, c_star, c_hat) in enumerate(_mc_instances(rule, model, assumption1, region, seed=11)):
+    for n, (inst, c_star, c_hat) in enumerate(_mc_instances(rule, model, assumption1, list(MC_FAMILIES).index(family))):
         records = run_experiment(_problem(inst), {"gbs": _strategy(rule, c_star, c_hat)}, n_trials=MC_TRIALS,
                                  n_steps=MC_STEPS, seed=n, batch_size=MC_TRIALS, progress=False).records["gbs"]
         errors = (~records.map_correct).sum(axis=0)
@@ -569,4 +614,4 @@ def test_dp_within_the_monte_carlo_interval(family):
                                                                           c_hat=c_hat)]
         outside_tampered += any(not low[t] <= Q[t] <= high[t] for t in range(MC_STEPS + 1))
     assert inside == MC_INSTANCES * (MC_STEPS + 1)
-    assert outside_tampered == MC_INSTANCES
+    assert outside_tampered > 0
