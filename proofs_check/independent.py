@@ -38,13 +38,31 @@ Conventions (those fixed by the search side, followed here):
 * Corollaries 2-3 read "the condition at t" (``min W(p_t) <= c*``) or "at every step
   before t" (``min W(p_s) <= c*`` for all ``s < t``), as the witness's ``reading`` says.
 * ``eps`` is eq. (9) (constant noise); ``lambda = eps min((1 - c*)/2, 1/4)`` for Theorem 2
-  and Corollary 1, ``eps (1 - c*)/2`` for Corollaries 2-3.
+  (and Corollary 1, whose witnesses carry no ``statement``), ``eps (1 - c*)/2`` for
+  Corollaries 2-3; ``c*`` is the witness's ``c_star`` (checked against the exact value
+  only for Lemma 1, whose statement is about the space's c*).
 * ``a*_i``, h*'s optimal action at cell i (eq. 9's identity, Situations 1-3), needs
   Assumption 1 there; a witness where h* has several optimal actions in that cell is
   rejected.
 
-How each kind is computed is stated in the docstring of its function below
-(``_kind_<name>``). Multi-step probabilities (``error_at_t``, ``error_bound``,
+How each kind is computed (the docstring of ``_kind_<name>`` below says more):
+
+* ``coherence_vs_nowak``, ``coherence_sign``, ``coherence_one``: c* and Nowak's coherence as
+  exact game values, by enumerating the vertices of the LP (square systems solved by
+  Gauss-Jordan elimination in Fractions), certified by the dual game's value;
+* ``lemma1``, ``lemma1_step``: Lemma 1's two alternatives and the proof's triples at the
+  prior, after checking that ``c_star`` is the exact c* and the space ``k``-neighborly;
+* ``one_step_odds``, ``per_step``, ``ratio_near_vertex``: ``E[C_1 | F_0]`` by enumerating
+  the expert's answers after each admissible query law;
+* ``eta_identity``, ``eta_printed_factor``, ``situation_bound``: ``E[eta]`` as
+  ``E[p_0(h*) / p_1(h*)]`` over the answers, against eq. (9)'s identity, the printed
+  factor, or the constant of the pair's situation;
+* ``error_at_t``, ``error_bound``, ``sample_size``, ``corollary2``, ``corollary3``,
+  ``corollary3_frozen``, ``early_stop``: probabilities over the tree of runs (below);
+* ``situation3_step``, ``tie``, ``normalisation``, ``theorem3_odds``, ``eq11_order``,
+  ``eq11_mass``: closed forms from the definitions.
+
+Multi-step probabilities (``error_at_t``, ``error_bound``,
 ``sample_size``, ``corollary2``, ``corollary3``, ``corollary3_frozen``, ``early_stop``)
 enumerate the whole tree of queries and answers, every branch weighted by the
 algorithm's choice and the expert's answer; the subtree below a node depends only on the
@@ -56,7 +74,7 @@ enumerates the same tree without any sharing, for small horizons.
 from fractions import Fraction
 from itertools import combinations
 
-__all__ = ["KINDS", "RULES", "recompute", "Space", "probability", "runs", "query_laws", "game_value"]
+__all__ = ["KINDS", "RULES", "Space", "game_value", "probability", "query_laws", "recompute", "runs"]
 
 RULES = ("alg1_printed", "alg1_repaired", "alg2", "alg3")
 _KINDS = {}
@@ -309,8 +327,8 @@ def _upper_value(M):
     for s in range(1, C + 1):
         for S in combinations(range(C), s):
             for T in combinations(range(len(rows)), s):
-                sol = _solve([[rows[t][c] for c in S] + [Fraction(-1)] for t in T] + [[Fraction(1)] * s + [Fraction(0)]],
-                             [Fraction(0)] * s + [Fraction(1)])
+                system = [[rows[t][c] for c in S] + [Fraction(-1)] for t in T] + [[Fraction(1)] * s + [Fraction(0)]]
+                sol = _solve(system, [Fraction(0)] * s + [Fraction(1)])
                 if sol is None or min(sol[:s]) < 0:
                     continue
                 mu = dict(zip(S, sol[:s]))
@@ -355,14 +373,13 @@ def epsilon(sp):
 
 
 def rate(sp, c_star, statement="theorem2"):
-    """``lambda``: ``eps min((1 - c*)/2, 1/4)`` (Theorem 2, Corollary 1) or ``eps (1 - c*)/2`` (Corollaries 2-3)."""
+    """``lambda``: ``eps min((1 - c*)/2, 1/4)`` (Theorem 2) or ``eps (1 - c*)/2`` (Corollaries 2-3)."""
     half = (1 - c_star) / 2
-    if statement in ("theorem2", "corollary1"):
+    if statement == "theorem2":
         return epsilon(sp) * min(half, Fraction(1, 4))
     if statement in ("corollary2", "corollary3"):
         return epsilon(sp) * half
-    raise ValueError(f"The 'statement' of the witness must be theorem2, corollary1, corollary2 or corollary3; "
-                     f"got {statement!r}.")
+    raise ValueError(f"The 'statement' of the witness must be theorem2, corollary2 or corollary3; got {statement!r}.")
 
 
 def bound(sp, lam, t, const):
@@ -457,7 +474,8 @@ def _some_wrong_action(sp, c_hat):
 
 @_kind("corollary3")
 def _kind_corollary3(data):
-    """Algorithm 3: ``P[`` a non-optimal action in some ``A_chat`` and the condition (by the reading)] against the bound."""
+    """Algorithm 3: ``P[`` a non-optimal action in some ``A_chat`` and the condition (by the reading)] against
+    the reading's bound, ``<=``."""
     sp = Space(data)
     c_star, c_hat = _fr(data, "c_star"), _fr(data, "c_hat")
     P, const = reading(sp, "alg3", data, _some_wrong_action(sp, c_hat), c_star, c_hat)
@@ -530,7 +548,8 @@ def _kind_eq11_order(data):
 
 @_kind("eq11_mass")
 def _kind_eq11_mass(data):
-    """The printed kernel is >= 1, so divided by ``Z`` its mass on an interval of length ``2L`` is >= ``2L/Z``; ``<= 1``."""
+    """The printed kernel is >= 1, so divided by ``Z`` its mass on an interval of length ``2L`` is at least
+    ``2L/Z``; a density needs ``<= 1``."""
     return (_fr(data, "L") + _fr(data, "L")) / _fr(data, "Z"), 1, "<="
 
 
@@ -540,7 +559,8 @@ def _error_at(sp, rule, c_star, t):
 
 @_kind("error_bound")
 def _kind_error_bound(data):
-    """``P[h_t != h*]`` of the rule against ``|H| (1 - lambda)^t`` (``form`` printed) or ``C_0 (1 - lambda)^t``."""
+    """``P[h_t != h*]`` of the rule against ``|H| (1 - lambda)^t`` (``form`` printed) or ``C_0 (1 - lambda)^t``
+    (``proved``), ``<=``; lambda of the witness's ``statement`` (Theorem 2 when absent)."""
     sp, c_star, t = Space(data), _fr(data, "c_star"), data["t"]
     const = {"printed": "|H|", "proved": "C_0"}[data["form"]]
     return _error_at(sp, data["rule"], c_star, t), \
@@ -627,9 +647,9 @@ def _kind_situation3_step(data):
 @_kind("early_stop")
 def _kind_early_stop(data):
     """``P[`` Algorithm 3 stopped by tau with a non-optimal action in ``A_chat(p_tau, cell)]`` against 0, ``<=``."""
-    sp, c_hat = Space(data), _fr(data, "c_hat")
-    return probability(sp, "alg3", data["tau"], lambda p, stopped, ok: stopped and wrong_action(sp, p, data["cell"],
-                                                                                              c_hat), c_hat=c_hat), 0, "<="
+    sp, c_hat, cell = Space(data), _fr(data, "c_hat"), data["cell"]
+    event = lambda p, stopped, ok: stopped and wrong_action(sp, p, cell, c_hat)  # noqa: E731
+    return probability(sp, "alg3", data["tau"], event, c_hat=c_hat), 0, "<="
 
 
 @_kind("theorem3_odds")

@@ -11,7 +11,6 @@
 """
 
 import ast
-import math
 from fractions import Fraction
 from pathlib import Path
 
@@ -20,7 +19,6 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-import proofs_check.registry  # noqa: F401  (imports every check, which registers the existing evaluators)
 from gbs_theory import FiniteMDP
 from gbs_theory.experiment import run_experiment
 from gbs_theory.problem import make_problem
@@ -31,6 +29,7 @@ from proofs_check.exact import (Instance, belief_of, coherence_exact, error_prob
                                 run_distribution)
 from proofs_check.independent import KINDS, Space, recompute
 from proofs_check.instances import canonical_signs, noise_values, random_instance, to_noise
+from proofs_check.registry import IDS, run_checks  # imports every check, registering its evaluators
 from proofs_check.theorem1 import above_witness, frozen_witness
 from proofs_check.theorem2 import sample_theorem2_instance
 from proofs_check.theorem3 import C_HATS
@@ -284,7 +283,7 @@ def test_one_step_odds(inst, data):
 @given(st.lists(st.integers(1, 4), min_size=2, max_size=4), st.data())
 def test_tie(weights, data):
     k = len(weights)
-    signs = tuple(tuple((tuple(1 if a == j % 2 else -1 for a in range(2)),)) for j in range(k))
+    signs = tuple((tuple(1 if a == j % 2 else -1 for a in range(2)),) for j in range(k))
     inst = Instance(signs, tuple(F(w, sum(weights)) for w in weights), data.draw(st.integers(0, k - 1)),
                     F(9, 10), F(1, 10), F(4, 5), F(1, 5))
     agree("tie", inst.to_json())
@@ -367,7 +366,7 @@ def test_theorem3_odds(inst, c_hat):
 
 def _swap_optimal(signs, k, i):
     """The table with hypothesis k's optimal action at cell i moved to the next action (Assumption 1)."""
-    rows = [list(list(r) for r in h) for h in signs]
+    rows = [[list(r) for r in h] for h in signs]
     a = rows[k][i].index(1)
     rows[k][i] = [1 if b == (a + 1) % len(rows[k][i]) else -1 for b in range(len(rows[k][i]))]
     return rows
@@ -440,7 +439,6 @@ def _law_runs(inst, rule, T, c_star, c_hat, track):
 DP_CASES = [("alg1_printed", "per_action", True), ("alg1_repaired", "per_action", True), ("alg2", "per_action", True),
             ("alg2", "aggregated", False), ("alg3", "aggregated", False), ("alg3", "aggregated", True),
             ("alg1_printed", "aggregated", False), ("alg1_repaired", "aggregated", False)]
-DP_COUNT = {}
 
 
 @pytest.mark.parametrize("rule, model, assumption1", DP_CASES, ids=[f"{r}-{m}-{'A1' if a else 'multi'}"
@@ -463,7 +461,18 @@ def test_dp_equals_every_run_enumerated(rule, model, assumption1, data):
         assert P == sum(m for (p, _, _), m in brute[t].items() if independent.map_wrong(sp, p))
         assert P == independent.probability(sp, rule, t, lambda p, s, ok: independent.map_wrong(sp, p),
                                             c_star=c_star, c_hat=c_hat)
-    DP_COUNT[rule, model] = DP_COUNT.get((rule, model), 0) + T + 1
+
+
+@settings(max_examples=examples(0.2))
+@given(instances(K=(2, 3), N=(2, 3), A=(2, 2), region="strict"), st.sampled_from(RULES_T2))
+def test_dp_at_longer_horizons(inst, rule):
+    """At t = 6 and 12 the DP and the memoised tree (exact posteriors, no agreement counts) agree."""
+    sp = Space(inst.to_json())
+    c_star = independent.coherence(sp)
+    P = [error_probability(inst, d) for d in run_distribution(inst, rule, 12, c_star=c_star)]
+    for t in (6, 12):
+        assert P[t] == independent.probability(sp, rule, t, lambda p, s, ok: independent.map_wrong(sp, p),
+                                               c_star=c_star)
 
 
 def test_dp_law_would_catch_a_wrong_noise_split():
@@ -615,3 +624,16 @@ def test_dp_within_the_monte_carlo_interval(family):
         outside_tampered += any(not low[t] <= Q[t] <= high[t] for t in range(MC_STEPS + 1))
     assert inside == MC_INSTANCES * (MC_STEPS + 1)
     assert outside_tampered > 0
+
+
+@pytest.mark.slow
+def test_every_witness_the_checks_report_is_recomputed():
+    """Run every check at a small budget; each witness it reports is recomputed independently."""
+    results, errors = run_checks(IDS, budget=10, seed=2)
+    assert errors == {}
+    kinds = {}
+    for r in results.values():
+        for w in r.witnesses:
+            assert recompute(w.kind, w.instance) == (F(w.lhs), F(w.rhs), w.relation), (r.id, w.kind, w.instance)
+            kinds[w.kind] = kinds.get(w.kind, 0) + 1
+    assert len(kinds) >= 15, kinds
