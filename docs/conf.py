@@ -22,6 +22,7 @@ version = release = gbs_theory.__version__
 extensions = [
     "public_api",  # writes api/*.rst from __all__ before the sources are read
     "chain_report",  # runs `gbs-theory report` for the getting-started page
+    "cli_help",  # the commands' --help, for commands.md
     "myst_nb",
     "numpydoc",
     "sphinx.ext.autodoc",
@@ -60,3 +61,15 @@ numpydoc_attributes_as_param_list = False
 html_theme = "furo"
 html_title = f"gbs-theory {release}"
 html_static_path = []
+
+
+def _drop_type_docstrings(app, what, name, obj, options, lines):
+    """A constant without a docstring of its own would show its type's (``str(object='') -> str``): show none."""
+    import inspect
+
+    if what in ("data", "attribute") and lines and "\n".join(lines).strip() == (inspect.getdoc(type(obj)) or "").strip():
+        lines.clear()
+
+
+def setup(app):
+    app.connect("autodoc-process-docstring", _drop_type_docstrings)
