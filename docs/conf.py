@@ -63,13 +63,33 @@ html_title = f"gbs-theory {release}"
 html_static_path = []
 
 
-def _drop_type_docstrings(app, what, name, obj, options, lines):
-    """A constant without a docstring of its own would show its type's (``str(object='') -> str``): show none."""
-    import inspect
 
-    if what in ("data", "attribute") and lines and "\n".join(lines).strip() == (inspect.getdoc(type(obj)) or "").strip():
-        lines.clear()
+def _own_docstring(app, what, name, obj, options, lines):
+    """A constant re-exported by a package gets its type's docstring (``int([x]) -> integer``); use its own.
+
+    Its own is the attribute docstring in the module that defines it (found by identity
+    among the package's modules); without one, none. Runs before numpydoc (priority 100).
+    """
+    import inspect
+    import sys
+
+    from sphinx.pycode import ModuleAnalyzer, PycodeError
+
+    if what not in ("data", "attribute") or "\n".join(lines).strip() != (inspect.getdoc(type(obj)) or "").strip():
+        return
+    package, attr = name.split(".")[0], name.rsplit(".", 1)[-1]
+    own = []
+    for modname, module in sorted(sys.modules.items()):
+        if (modname == package or modname.startswith(package + ".")) and getattr(module, attr, None) is obj:
+            try:
+                docs = ModuleAnalyzer.for_module(modname).find_attr_docs()
+            except PycodeError:
+                continue
+            if ("", attr) in docs:
+                own = list(docs[("", attr)])
+                break
+    lines[:] = own
 
 
 def setup(app):
-    app.connect("autodoc-process-docstring", _drop_type_docstrings)
+    app.connect("autodoc-process-docstring", _own_docstring, priority=100)
