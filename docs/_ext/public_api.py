@@ -68,6 +68,39 @@ def _page(modname, seen):
     return "\n".join(lines)
 
 
+def _aliases(seen):
+    """Every ``module.attribute`` path, in the documented packages, of an object that has a page."""
+    import sys
+
+    tops = {m.split(".")[0] for m in PACKAGES} | {"proofs_check"}
+    out = {}
+    for modname, module in list(sys.modules.items()):
+        if module is None or modname.split(".")[0] not in tops:
+            continue
+        for attr, value in list(vars(module).items()):
+            if _shared(value) and not inspect.ismodule(value) and id(value) in seen:
+                out.setdefault(f"{modname}.{attr}", seen[id(value)])
+    return out
+
+
+def resolve_alias(app, env, node, contnode):
+    """Resolve a Python reference to another path of a documented object (see the module notes)."""
+    if node.get("refdomain") != "py":
+        return None
+    aliases = getattr(app, "gbs_aliases", {})
+    target = node["reftarget"].lstrip("~.")
+    context = [node.get("py:module")] if node.get("py:module") else []
+    for name in [target] + [f"{m}.{target}" for m in context]:
+        parts = name.split(".")
+        for cut in range(len(parts), 1, -1):  # the longest documented prefix, then the members after it
+            prefix = ".".join(parts[:cut])
+            if prefix in aliases:
+                new = ".".join([aliases[prefix]] + parts[cut:])
+                return env.get_domain("py").resolve_xref(env, node["refdoc"], app.builder, node["reftype"], new,
+                                                         node, contnode)
+    return None
+
+
 def write_pages(app, config):
     out = Path(app.srcdir) / "api"
     out.mkdir(exist_ok=True)
@@ -82,8 +115,10 @@ def write_pages(app, config):
     for stale in out.glob("*.rst"):
         if stale.name not in wanted:
             stale.unlink()
+    app.gbs_aliases = _aliases(seen)
 
 
 def setup(app):
     app.connect("config-inited", write_pages)
+    app.connect("missing-reference", resolve_alias)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
