@@ -1,11 +1,17 @@
-"""The twelve claims of ``../shared/theory.md``, Section 4, settled from the statement checks.
+"""The twelve claims of docs/theory/claims.md, settled from the statement checks.
 
 Most claims share the evidence of a statement's check (see :data:`DEPENDS`); each
 function here reads that check's result and says whether the claim is confirmed
-(``holds``) or refuted (``violated``). Claim 7 has its own module
+(``holds``), refuted (``violated``) or ``not settled``. Claim 7 has its own module
 (:mod:`proofs_check.situations`); claim 12 adds two small exact computations of its own
 (ties in the first step of Theorem 1's proof, and the noise normalisation of the
 paper's experiments).
+
+A claim is refuted only by evidence against one of its universal parts (a witness, or a
+failure count of an exact comparison); an existential part ("... can run with c_t > c*")
+without a witness leaves the claim ``not settled``, never ``violated``. A claim is ``not
+settled`` too whenever a check it reads is; its instances and minimum evidence are those
+of the checks it reads (so "holds on 0 instances" cannot happen).
 """
 
 from fractions import Fraction
@@ -14,10 +20,10 @@ from gbs_theory.errors import InvalidInputError
 from gbs_theory.noise import NoiseModel
 
 from .exact import Instance, map_is_wrong
-from .result import HOLDS, REPAIRED, VIOLATED, CheckResult, verdict_of
-from .witness import evaluator, make_witness
+from .result import HOLDS, NOT_SETTLED, REPAIRED, VIOLATED, conclude, shortfall
+from .witness import make_witness
 
-__all__ = ["DEPENDS", "CLAIMS", "derive"]
+__all__ = ["DEPENDS", "CLAIMS", "derive", "evaluate_tie", "evaluate_normalisation"]
 
 CLAIMS = {
     "claim1": "Lemma 1's proof step needs Assumption 1 and c* >= 0; the statement itself holds in general.",
@@ -48,10 +54,20 @@ DEPENDS = {"claim1": ("lemma1",), "claim2": ("eq9",), "claim3": ("lemma2",), "cl
            "claim10": ("eq11",), "claim11": ("coherence_vs_nowak",), "claim12": ("corollary2", "corollary3")}
 
 
-def _result(cid, confirmed, evidence, witnesses=(), details=None, instances=0):
-    return CheckResult(id=cid, title=f"Claim {cid[5:]}", statement=CLAIMS[cid], repaired=None,
-                       verdict=verdict_of(confirmed), instances=instances, worst_margin=None, repaired_margin=None,
-                       evidence=evidence, witnesses=tuple(witnesses), details=details or {})
+def _result(cid, r, *, refuted, needs=(), evidence, witnesses=(), details=None):
+    """The claim's result from the results ``r`` of its :data:`DEPENDS`.
+
+    ``refuted``: the evidence contradicts a universal part of the claim; ``needs``: pairs
+    ``(what, found)`` for its existential parts.
+    """
+    deps = [r[d] for d in DEPENDS[cid]]
+    missing = [] if refuted else [what for what, found in needs if not found]
+    reason = shortfall(sum(d.instances for d in deps), sum(d.min_instances for d in deps),
+                       missing_witnesses=missing, unsettled=[d.id for d in deps if d.verdict == NOT_SETTLED])
+    return conclude(id=cid, title=f"Claim {cid[5:]}", statement=CLAIMS[cid], repaired=None, printed_ok=not refuted,
+                    reason=reason, instances=sum(d.instances for d in deps), worst_margin=None, repaired_margin=None,
+                    evidence=evidence, witnesses=tuple(witnesses), details=details or {}, search_kind="derived",
+                    min_instances=sum(d.min_instances for d in deps), cut_by_clock=any(d.cut_by_clock for d in deps))
 
 
 def _keyed(result):
@@ -63,41 +79,49 @@ def claim1(r):
     fails, cases = lemma.details["step_failures"], lemma.details["step_cases"]
     good = {k: v for k, v in fails.items() if k.startswith("Assumption 1, c* >= 0")}
     bad = sum(v for k, v in fails.items() if not k.startswith("Assumption 1, c* >= 0"))
-    confirmed = lemma.verdict == HOLDS and not good and bad > 0
-    evidence = (f"Lemma 1 check: {lemma.details['violations']} violations of the statement on {lemma.instances} beliefs "
+    evidence = (f"Lemma 1 check: {lemma.details['violations']} violations of the statement on "
+                f"{lemma.details['beliefs']} beliefs of {lemma.instances} spaces "
                 f"(c* certified, with and without Assumption 1, c* of both signs). The proof's step failed "
                 f"{bad} times with several optimal actions or c* < 0, and "
                 f"{sum(good.values())} times under Assumption 1 with c* >= 0 (out of "
                 f"{sum(v for k, v in cases.items() if k.startswith('Assumption 1, c* >= 0'))} cases).")
-    return _result("claim1", confirmed, evidence, lemma.witnesses, instances=lemma.instances)
+    return _result("claim1", r, refuted=lemma.verdict == VIOLATED or bool(good),
+                   needs=(("the proof's step failing without Assumption 1 or with c* < 0", bad > 0),),
+                   evidence=evidence, witnesses=lemma.witnesses)
 
 
 def claim2(r):
     d = r["eq9"].details
-    confirmed = d["identity_failures"] == 0 and d["closed_form_failures"] == 0 and d["printed_factor_failures"] > 0
-    return _result("claim2", confirmed, r["eq9"].evidence, r["eq9"].witnesses, instances=r["eq9"].instances)
+    return _result("claim2", r, refuted=d["identity_failures"] > 0 or d["closed_form_failures"] > 0,
+                   needs=(("the printed factor differing from E[eta]", d["printed_factor_failures"] > 0),),
+                   evidence=r["eq9"].evidence, witnesses=r["eq9"].witnesses)
 
 
 def claim3(r):
     lemma = r["lemma2"]
     reg = lemma.details["regions"]
-    confirmed = (reg["repaired"]["violations"] == 0 and reg["below"]["violations"] > 0
-                 and reg["printed"]["violations"] > 0 and reg["printed"]["witness_betahat_above_1_over_m"])
-    return _result("claim3", confirmed, lemma.evidence, lemma.witnesses, instances=lemma.instances)
+    return _result("claim3", r, refuted=reg["repaired"]["violations"] > 0,
+                   needs=(("Lemma 2 failing for betahat < beta*", reg["below"]["violations"] > 0),
+                          ("Lemma 2 failing for betahat > 1/m", reg["printed"]["violations"] > 0
+                           and reg["printed"]["witness_betahat_above_1_over_m"])),
+                   evidence=lemma.evidence, witnesses=lemma.witnesses)
 
 
 def claim4(r):
     t1 = r["theorem1"]
     d = t1.details
-    confirmed = Fraction(d["martingale_max_deviation"]) == 0 and d["uniform_gap"] < 1e-3 and d["trends"]["flat"] == 0
+    gap = d["uniform_gap"]
     evidence = (f"Exact: with betahat = beta*, E[C_(t+1) | F_t, x] - C_t = {d['martingale_max_deviation']} on every "
                 f"instance and cell, and eps = (gammahat - betahat)(betahat - beta*)/(gammahat betahat) = 0, so "
                 f"lambda = 0 and |H|(1 - lambda)^t = |H| for all t. In the informative region (half with exact noise) the "
                 f"exact error went down on {d['trends']['down']} of {d['informative_tried']} instances, stayed flat on "
                 f"{d['trends']['flat']} and was still rising from near 0 on {d['trends']['rising']} (slow noise), so "
                 f"Theorem 1 itself is not refuted there. Near a wrong vertex the one-step ratio is within "
-                f"{d['uniform_gap']:.2g} eps of 1, so no uniform bound below 1 exists: the proof's last step is a gap.")
-    return _result("claim4", confirmed, evidence, t1.witnesses[2:], details=d, instances=t1.instances)
+                f"{'-' if gap is None else f'{gap:.2g}'} eps of 1, so no uniform bound below 1 exists: the proof's "
+                f"last step is a gap.")
+    return _result("claim4", r, refuted=Fraction(d["martingale_max_deviation"]) != 0 or d["trends"]["flat"] > 0,
+                   needs=(("a one-step ratio within 1e-3 eps of 1", gap is not None and gap < 1e-3),),
+                   evidence=evidence, witnesses=t1.witnesses[2:], details=d)
 
 
 def claim5(r):
@@ -106,67 +130,73 @@ def claim5(r):
     printed_nonuniform = [w for k, w in keyed.items() if k.startswith("bound|") and "|printed|non-uniform" in k]
     proved_bad = [k for k in keyed if k.startswith("bound|alg1_repaired|proved")]
     uniform_bad = [k for k in keyed if k.startswith("bound|") and k.endswith("|printed|uniform prior")]
-    confirmed = bool(printed_nonuniform) and not proved_bad and not uniform_bad
     evidence = (f"Theorem 2 check (exact DP): the printed bound |H|(1 - lambda)^t is exceeded under a non-uniform prior "
                 f"({len(printed_nonuniform)} witness keys) and never under a uniform prior; the C_0 bound of the repaired "
                 f"algorithm is never exceeded ({', '.join(proved_bad) or 'no violation'}). With a uniform prior "
                 f"C_0 = (1 - 1/|H|)/(1/|H|) = |H| - 1 exactly.")
-    return _result("claim5", confirmed, evidence, printed_nonuniform, instances=t2.instances)
+    return _result("claim5", r, refuted=bool(proved_bad or uniform_bad),
+                   needs=(("the printed bound exceeded under a non-uniform prior", bool(printed_nonuniform)),),
+                   evidence=evidence, witnesses=printed_nonuniform)
 
 
 def claim6(r):
     t2 = r["theorem2"]
     keyed = _keyed(t2)
-    steps = t2.details["per_step"]
+    steps = {k: t2.details["per_step"].get(f"{k}|per-step", {"float_violations": 0}) for k in
+             ("alg1_printed", "alg1_repaired")}
     printed_step = keyed.get("per_step|alg1_printed")
-    confirmed = printed_step is not None and "per_step|alg1_repaired" not in keyed
     eight = [k for k in keyed if k.startswith("bound|alg1_printed|proved")]
     broken = {k: v for k, v in t2.details["curves"].items() if k.endswith("per-step rate fails")}
     evidence = (f"Exact one-step ratios at {t2.details['beliefs']} beliefs on spaces meeting Theorem 2's conditions: "
-                f"pair test as printed (W > c_t): {steps['alg1_printed|per-step']['float_violations']} beliefs with "
+                f"pair test as printed (W > c_t): {steps['alg1_printed']['float_violations']} beliefs with "
                 f"E[C_1 | F_0] > (1 - lambda) C_0 (witness recomputed in rationals); with W > c*: "
-                f"{steps['alg1_repaired|per-step']['float_violations']}. Inequality (8) itself, in its C_0 form, on "
+                f"{steps['alg1_repaired']['float_violations']}. Inequality (8) itself, in its C_0 form, on "
                 f"the exact error curves of Algorithm 1 as printed: "
                 + (f"violated ({', '.join(eight)})." if eight else
                    "never violated in these runs, so the broken per-step bound did not turn into a violation of (8).")
                 + " Curves started from the beliefs that break the per-step rate: "
                 + ("; ".join(f"{k}: {v['float_violations']}/{v['tried']} violations (worst margin "
                              f"{v['worst_margin']:.3g})" for k, v in broken.items()) or "none computed") + ".")
-    return _result("claim6", confirmed, evidence, (printed_step,) if printed_step else (), instances=t2.details["beliefs"])
+    return _result("claim6", r, refuted="per_step|alg1_repaired" in keyed,
+                   needs=(("the per-step rate broken by the pair test as printed", printed_step is not None),),
+                   evidence=evidence, witnesses=(printed_step,) if printed_step else ())
 
 
 def claim8(r):
     t3 = r["theorem3"]
     kinds = {w.kind: w for w in t3.witnesses}
-    confirmed = (t3.verdict == VIOLATED and "early_stop" in kinds and not kinds["early_stop"].holds
-                 and "theorem3_odds" in kinds and not kinds["theorem3_odds"].holds
-                 and t3.details["lemma2_update10_violations"] > 0)
-    return _result("claim8", confirmed, t3.evidence, t3.witnesses, instances=t3.instances)
+    failing = lambda kind: kind in kinds and not kinds[kind].holds  # noqa: E731
+    return _result("claim8", r, refuted=False,
+                   needs=(("an early wrong stop of Algorithm 3", failing("early_stop")),
+                          ("a negative C_t of the proof", failing("theorem3_odds")),
+                          ("Lemma 2 failing for update (10)", t3.details["lemma2_update10_violations"] > 0)),
+                   evidence=t3.evidence, witnesses=t3.witnesses)
 
 
-def _same(cid, check_id, verdicts):
+def _same(cid, check_id, verdict):
+    """The claim that the check ``check_id`` reads ``verdict`` (refuted by any other settled verdict)."""
     def claim(r):
         res = r[check_id]
-        return _result(cid, res.verdict in verdicts, res.evidence, res.witnesses, instances=res.instances)
+        return _result(cid, r, refuted=res.verdict not in (verdict, NOT_SETTLED), evidence=res.evidence,
+                       witnesses=res.witnesses)
     return claim
 
 
 def claim11(r):
     res = r["coherence_vs_nowak"]
-    confirmed = res.verdict == HOLDS and res.details["strict"] > 0
-    return _result("claim11", confirmed, res.evidence, res.witnesses, instances=res.instances)
+    return _result("claim11", r, refuted=res.verdict == VIOLATED,
+                   needs=(("c* strictly below Nowak's coherence", res.details["strict"] > 0),),
+                   evidence=res.evidence, witnesses=res.witnesses)
 
 
-@evaluator("tie")
-def _evaluate_tie(data):
+def evaluate_tie(data):
     """``P[p_0(h*) < 1/2]`` against ``P[h_0 != h*]`` under the worst tie rule (the proof says lhs >= rhs)."""
     inst = Instance.from_json(data)
     p = inst.prior
     return int(p[inst.true] < Fraction(1, 2)), int(map_is_wrong(p, inst.true)), ">="
 
 
-@evaluator("normalisation")
-def _evaluate_normalisation(data):
+def evaluate_normalisation(data):
     """``gamma* + (m - 1) beta*`` against 1 (the per-action model, eq. 2)."""
     m, g, b = int(data["m"]), Fraction(data["gamma_star"]), Fraction(data["beta_star"])
     return g + (m - 1) * b, 1, "=="
@@ -196,18 +226,18 @@ def claim12(r):
                "the at-t reading was not separated from the every-step one numerically; the supermartingale "
                "argument proves only the every-step reading") +
               f". Corollary 3 (printed setting): violated readings {', '.join(c3.details['violated_readings']) or 'none'}.")
-    confirmed = not tie.holds and all(not w.holds for w in norms) and rejected == [5, 10]
     evidence = (f"(a) {part_a} (b) Ties: P[p_0(h*) < 1/2] = {tie.lhs} < P[h_0 != h*] = {tie.rhs} with a worst-case "
                 f"argmax, so the step must read P[p_t(h*) <= 1/2]. (c) gamma* + (m - 1) beta* = "
                 f"{norms[0].lhs} (m = 5) and {norms[1].lhs} (m = 10), not 1; NoiseModel rejects the per-action model for "
                 f"m in {rejected} and accepts the aggregated model (10).")
-    return _result("claim12", confirmed, evidence, (tie, *norms), details={"part_a_separated": bool(at_t_only and
-                                                                                                   not every)})
+    return _result("claim12", r, refuted=tie.holds or any(w.holds for w in norms) or rejected != [5, 10],
+                   evidence=evidence, witnesses=(tie, *norms),
+                   details={"part_a_separated": bool(at_t_only and not every)})
 
 
 _DERIVE = {"claim1": claim1, "claim2": claim2, "claim3": claim3, "claim4": claim4, "claim5": claim5,
-           "claim6": claim6, "claim8": claim8, "claim9": _same("claim9", "structure", (HOLDS,)),
-           "claim10": _same("claim10", "eq11", (REPAIRED,)),
+           "claim6": claim6, "claim8": claim8, "claim9": _same("claim9", "structure", HOLDS),
+           "claim10": _same("claim10", "eq11", REPAIRED),
            "claim11": claim11, "claim12": claim12}
 
 

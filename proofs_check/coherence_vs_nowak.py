@@ -6,6 +6,10 @@ and Nowak's coherence is ``c_N = min_mu max_h |sum_i h([x]_i, 1) mu_i|``. Since
 for both actions, so ``c* <= c_N``. Both are certified here in rationals
 (:func:`~proofs_check.exact.game_value`) on random spaces, and compared with the
 library's :func:`gbs_theory.coherence.coherence` and ``nowak_coherence``.
+
+Unit of budget: one space whose two certificates are tight (the 3-state chain world
+first, then random ones). At least :data:`MIN_INSTANCES` are needed for a verdict, and
+the claim that c* can be strictly below c_N and negative needs a witness of each.
 """
 
 from gbs_theory._rng import as_generator
@@ -13,11 +17,15 @@ from gbs_theory._rng import as_generator
 from . import library
 from .exact import coherence_exact, nowak_exact
 from .instances import random_signs, to_space
-from .result import CheckResult, verdict_of
-from .search import Clock
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws
+from .witness import make_witness
 
-__all__ = ["check", "STATEMENT"]
+__all__ = ["check", "evaluate", "evaluate_sign", "STATEMENT", "MIN_INSTANCES", "DEFAULT_BUDGET"]
+
+MIN_INSTANCES = 50
+"""Spaces below which the verdict is not settled."""
+DEFAULT_BUDGET = 200
 
 STATEMENT = ("For |A| = 2 (Assumption 1), the paper's c* = max_a min_mu max_h sum_i h([x]_i, a) mu(X_i) is at most "
              "Nowak's coherence min_mu max_h |sum_i h([x]_i) mu(X_i)|, sometimes strictly, and can be negative.")
@@ -27,36 +35,34 @@ def _signs(data):
     return tuple(tuple(tuple(r) for r in h) for h in data["signs"])
 
 
-@evaluator("coherence_vs_nowak")
-def _evaluate(data):
+def evaluate(data):
     """Certified upper bound of c* against the certified lower bound of Nowak's coherence."""
     signs = _signs(data)
     return coherence_exact(signs)[1][1], nowak_exact(signs).lower, data["relation"]
 
 
-@evaluator("coherence_sign")
-def _evaluate_sign(data):
+def evaluate_sign(data):
     """Certified upper bound of c* against 0."""
     return coherence_exact(_signs(data))[1][1], 0, "<"
 
 
-def check(rng=None, budget=4.0, atol=1e-7):
-    """Certify c* and c_N on random two-action spaces; count c* > c_N (none expected) and strict cases."""
+def _certified(signs):
+    (lo, hi), nowak = coherence_exact(signs)[1], nowak_exact(signs)
+    return (signs, hi, nowak) if lo == hi and nowak.exact else None
+
+
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None, atol=1e-7):
+    """Certify c* and c_N on ``budget`` two-action spaces; count c* > c_N (none expected) and strict cases."""
     rng = as_generator(rng)
+    quota = Quota(check_budget(budget, "coherence_vs_nowak.check"), deadline)
     coherence = library.module("coherence")
-    clock = Clock(budget)
-    tried = undecided = above = strict = negative = 0
+    above = strict = negative = 0
     worst, lib_dev = float("inf"), 0.0
     strict_w = negative_w = above_w = None
-    first = _chain_signs()  # a known small instance first, then random ones
-    while tried < 10 or not clock.expired():
-        signs, first = (first, None) if first is not None else \
-            (random_signs(rng, K=(2, 6), N=(1, 5), A=(2, 2), assumption1=True), None)
-        (lo, hi), nowak = coherence_exact(signs)[1], nowak_exact(signs)
-        if lo != hi or not nowak.exact:
-            undecided += 1
-            continue
-        tried += 1
+    chain = [_chain_signs()]  # a known small instance first, then random ones
+    sample = lambda r: _certified(chain.pop() if chain else  # noqa: E731
+                                  random_signs(r, K=(2, 6), N=(1, 5), A=(2, 2), assumption1=True))
+    for signs, hi, nowak in draws(sample, rng, quota):
         data = {"signs": [[list(r) for r in h] for h in signs]}
         worst = min(worst, float(nowak.lower - hi))
         size = len(signs) * len(signs[0])
@@ -79,16 +85,20 @@ def check(rng=None, budget=4.0, atol=1e-7):
                           abs(coherence.nowak_coherence(hs).value - float(nowak.lower)))
     lib_note = (f"The library's coherence and nowak_coherence agree with the certified values within {lib_dev:.2g}."
                 if coherence is not None else library.missing_note("coherence"))
-    evidence = (f"The 3-state chain world and {tried - 1} random two-action spaces with Assumption 1 (|H| = 2..6, N = 1..5; {undecided} with a "
+    tried, undecided = quota.used, quota.rejected
+    evidence = (f"The 3-state chain world and {max(tried - 1, 0)} random two-action spaces with Assumption 1 (|H| = 2..6, N = 1..5; {undecided} with a "
                 f"certificate that was not tight skipped), both values certified exactly: c* > c_N in {above}, "
                 f"c* < c_N strictly in {strict}, c* < 0 in {negative}; smallest c_N - c* = {worst:.3g}. " + lib_note)
     witnesses = tuple(w for w in (above_w, strict_w, negative_w) if w is not None)
     ok = above == 0 and (coherence is None or lib_dev <= atol)
-    return CheckResult(id="coherence_vs_nowak", title="c* against Nowak's coherence", statement=STATEMENT,
-                       repaired=None, verdict=verdict_of(ok), instances=tried, worst_margin=worst,
-                       repaired_margin=None, evidence=evidence, witnesses=witnesses,
-                       details={"above": above, "strict": strict, "negative": negative, "library_max_deviation":
-                                lib_dev, "library_checked": coherence is not None})
+    missing = [what for what, w in (("c* < c_N strictly", strict_w), ("c* < 0", negative_w)) if w is None]
+    reason = shortfall(tried, MIN_INSTANCES, cut_by_clock=quota.cut, missing_witnesses=missing if ok else ())
+    return conclude(id="coherence_vs_nowak", title="c* against Nowak's coherence", statement=STATEMENT,
+                    repaired=None, printed_ok=ok, reason=reason, instances=tried, worst_margin=worst,
+                    repaired_margin=None, evidence=evidence, witnesses=witnesses, search_kind="random",
+                    min_instances=MIN_INSTANCES, cut_by_clock=quota.cut,
+                    details={"above": above, "strict": strict, "negative": negative, "library_max_deviation": lib_dev,
+                             "library_checked": coherence is not None})
 
 
 def _chain_signs():

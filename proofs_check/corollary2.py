@@ -9,22 +9,23 @@ sequences (Algorithm 2, update (6), Assumption 1, ``beta* < betahat < 1/m``, c* 
 
 with ``const = |H|`` as printed or ``C_0`` (claim 5) and ``lambda = eps (1 - c*)/2``.
 The supermartingale argument proves the every-step reading with ``C_0``.
+
+Unit of budget: one random instance (certified c*). At least :data:`MIN_INSTANCES` are
+needed for a verdict.
 """
 
-import math
 from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
-from .exact import Instance, coherence_exact, error_probability, map_is_wrong, run_distribution, scores, \
-    weighted_prediction
+from .curves import bounds_at, rate, search_readings, two_readings
+from .exact import Instance, coherence_exact, map_is_wrong, scores, weighted_prediction
 from .instances import noise_values, random_betas, random_prior, random_signs
-from .result import CheckResult, verdict_of
-from .search import Clock
-from .theorem2 import bound_gaps, bounds_at, rate
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws
+from .witness import make_witness
 
-__all__ = ["check", "STATEMENT", "REPAIRED", "readings", "two_readings"]
+__all__ = ["check", "evaluate", "readings", "STATEMENT", "REPAIRED", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
 STATEMENT = ("Corollary 2: if betahat > alpha in update (6), Algorithm 2 has P[h_t != h*] <= |H| (1 - lambda)^t, "
              "lambda = eps (1 - c*)/2, for all t such that W(p_t, [x]_i) <= c* for some X_i.")
@@ -32,32 +33,20 @@ REPAIRED = ("P[h_t != h* and min_i W(p_tau, [x]_i) <= c* for every tau < t] <= C
             "(1 - p_0(h*))/p_0(h*) (Assumption 1, beta* < betahat < 1/m).")
 HORIZON = 20
 READINGS = ("at t, |H|", "at t, C_0", "every step, |H|", "every step, C_0")
+PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
+MIN_INSTANCES = 30
+"""Instances below which the verdict is not settled."""
+DEFAULT_BUDGET = 45
 
 
-def _low(inst, c_star):
-    return lambda p: min(weighted_prediction(scores(inst, p))) <= c_star + inst.tol
-
-
-def readings(inst, c_star, T, clock=None):
-    """``{reading: [P[event_t] for t]}`` for the two events, from one exact DP (floats or Fractions per ``inst``)."""
-    low = _low(inst, c_star)
+def readings(inst, c_star, T):
+    """``{event: [P[event_t] for t]}`` for the two events, from one exact DP (floats or Fractions per ``inst``)."""
+    low = lambda p: min(weighted_prediction(scores(inst, p))) <= c_star + inst.tol  # noqa: E731
     wrong = lambda p: map_is_wrong(p, inst.true, inst.tol)  # noqa: E731
-    return two_readings(inst, "alg2", c_star, None, T, wrong, low, clock)
+    return two_readings(inst, "alg2", c_star, None, T, wrong, low)
 
 
-def two_readings(inst, rule, c_star, c_hat, T, wrong, low, clock=None):
-    """P[wrong(p_t) and low(p_t)] ("at t") and P[wrong(p_t) and low(p_tau) for all tau < t] ("every step")."""
-    out = {"at t": [], "every step": []}
-    for dist in run_distribution(inst, rule, T, c_star=c_star, c_hat=c_hat, track=low):
-        out["at t"].append(error_probability(inst, dist, lambda p, s, ok: wrong(p) and low(p)))
-        out["every step"].append(error_probability(inst, dist, lambda p, s, ok: wrong(p) and ok))
-        if clock is not None and clock.expired():
-            break
-    return out
-
-
-@evaluator("corollary2")
-def _evaluate(data):
+def evaluate(data):
     """Exact probability of the reading's event at ``t`` against its bound."""
     inst = Instance.from_json(data)
     c_star = Fraction(data["c_star"])
@@ -78,44 +67,31 @@ def _sample(rng, kind):
                     *noise_values(*random_betas(rng, "strict", m), m)), lo
 
 
-def check(rng=None, budget=15.0):
-    """Exact DP of Algorithm 2 on random instances; both readings, both constants."""
+def _witness(reading, inst, c_star, t):
+    return make_witness("corollary2", f"Algorithm 2: the event of the reading '{reading}' has probability above the "
+                        f"bound at t = {t}", {**inst.to_json(), "c_star": str(c_star), "t": t, "reading": reading})
+
+
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None):
+    """Exact DP of Algorithm 2 on ``budget`` random instances; both readings, both constants."""
     rng = as_generator(rng)
-    clock = Clock(budget)
-    worst = {r: math.inf for r in READINGS}
-    found = {}
-    tried = 0
-    while tried < 2 or not clock.expired():
-        sampled = _sample(rng, ("uniform", "random", "skewed", "tied")[tried % 4])
-        if sampled is None:
-            continue
-        inst, c_star = sampled
-        _, lam = rate(inst, c_star, "corollary2")
-        f = inst.as_float()
-        curves = readings(f, float(c_star), HORIZON, clock=clock)
-        tried += 1
-        for reading in READINGS:
-            event, const = reading.split(", ")
-            P = curves[event]
-            gaps, bad = bound_gaps(f, float(lam), P, const == "C_0", 1e-9)
-            worst[reading] = min(worst[reading], min(gaps))
-            if bad is not None and (reading not in found or bad < found[reading][2]):
-                found[reading] = (inst, c_star, bad)
-    witnesses = {}
-    for reading, (inst, c_star, t) in found.items():
-        w = make_witness("corollary2", f"Algorithm 2: the event of the reading '{reading}' has probability above the "
-                         f"bound at t = {t}", {**inst.to_json(), "c_star": str(c_star), "t": t, "reading": reading})
-        if not w.holds:
-            witnesses[reading] = w
+    quota = Quota(check_budget(budget, "corollary2.check"), deadline)
+    sample = lambda r: _sample(r, PRIOR_KINDS[quota.used % len(PRIOR_KINDS)])  # noqa: E731
+    cases = ((inst, rate(inst, c_star, "corollary2")[1], c_star) for inst, c_star in draws(sample, rng, quota))
+    tried, worst, witnesses = search_readings(cases, READINGS, lambda f, c_star, lam: readings(f, float(c_star),
+                                                                                               HORIZON), _witness)
     printed_ok = "at t, |H|" not in witnesses
     repaired_ok = "every step, C_0" not in witnesses
     rows = "; ".join(f"{r}: worst margin {worst[r]:.3g}{' (violated, witness)' if r in witnesses else ''}"
                      for r in READINGS)
-    evidence = (f"{tried} random instances (Assumption 1, 2/m - 1 <= c* < 1 certified, so that the condition can hold, beta* < betahat < 1/m, priors uniform, "
-                f"random, tied and with a tiny p_0(h*)), exact DP of Algorithm 2 up to t = {HORIZON}; per reading "
-                f"(condition at t or at every step before t; constant |H| or C_0): {rows}.")
-    return CheckResult(id="corollary2", title="Corollary 2", statement=STATEMENT, repaired=REPAIRED,
-                       verdict=verdict_of(printed_ok, repaired_ok), instances=tried, worst_margin=worst["at t, |H|"],
-                       repaired_margin=worst["every step, C_0"], evidence=evidence,
-                       witnesses=tuple(witnesses.values()),
-                       details={"worst_margins": worst, "violated_readings": sorted(witnesses)})
+    evidence = (f"{tried} random instances (Assumption 1, 2/m - 1 <= c* < 1 certified, so that the condition can hold, "
+                f"beta* < betahat < 1/m, priors uniform, random, tied and with a tiny p_0(h*)), exact DP of "
+                f"Algorithm 2 up to t = {HORIZON}; per reading (condition at t or at every step before t; constant "
+                f"|H| or C_0): {rows}.")
+    reason = shortfall(tried, MIN_INSTANCES, cut_by_clock=quota.cut)
+    return conclude(id="corollary2", title="Corollary 2", statement=STATEMENT, repaired=REPAIRED,
+                    printed_ok=printed_ok, repaired_ok=repaired_ok, reason=reason, instances=tried,
+                    worst_margin=worst["at t, |H|"], repaired_margin=worst["every step, C_0"], evidence=evidence,
+                    witnesses=tuple(witnesses.values()),
+                    details={"worst_margins": worst, "violated_readings": sorted(witnesses)},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=quota.cut)

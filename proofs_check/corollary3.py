@@ -1,14 +1,18 @@
 """Corollary 3: the rate of Algorithm 3 (update (10)) while ``min_i W(p_t, [x]_i) <= c*``.
 
 Event at t: some cell i has an action in ``A_chat(p_t, [x]_i)`` that is not optimal for
-h* (:func:`proofs_check.theorem3.wrong_in_predicted`). As for Corollary 2 the condition
+h* (:func:`proofs_check.exact.wrong_in_predicted`). As for Corollary 2 the condition
 is read at t only (as printed, constant ``|H|``) and at every step before t (constant
 ``C_0``), and both are computed by exact DP. Instances: update (10) with an aggregated
 expert, ``beta* < betahat < 1/2``, c* < 1 certified, ``chat`` in
-:data:`~proofs_check.theorem3.C_HATS`. The repaired form is tested where the proof's
+:data:`~proofs_check.instances.C_HATS`. The repaired form is tested where the proof's
 ingredients hold: Assumption 1 with two actions (so that (10) is (6) and Lemma 2 holds)
 and ``chat > c*`` (so that a stopped run no longer meets the condition). Half the printed
 draws take ``chat <= c*``, which the corollary allows and where a wrong stop persists.
+
+Unit of budget: one random instance (certified c*), split as :data:`SHARES` between the
+frozen-stop search, the printed setting and the repaired one. At least
+:data:`MIN_INSTANCES` are needed for a verdict.
 """
 
 import math
@@ -16,32 +20,38 @@ from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
-from .exact import Instance, belief_of, coherence_exact, run_distribution, scores, weighted_prediction
-from .instances import noise_values, random_betas, random_prior, random_signs
-from .result import CheckResult, verdict_of
-from .corollary2 import two_readings
-from .search import Clock
-from .structure import has_constant_action
-from .theorem2 import bound_gaps, bounds_at, horizon, rate
-from .theorem3 import C_HATS, wrong_in_predicted
-from .witness import evaluator, make_witness
+from .curves import bounds_at, horizon, rate, search_readings, two_readings
+from .exact import (Instance, belief_of, coherence_exact, has_constant_action, run_distribution, scores,
+                    weighted_prediction, wrong_in_predicted)
+from .instances import C_HATS, noise_values, random_betas, random_prior, random_signs
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws, split
+from .witness import make_witness
 
-__all__ = ["check", "STATEMENT", "REPAIRED"]
+__all__ = ["check", "evaluate", "evaluate_frozen", "frozen_wrong_low", "crossing_time", "STATEMENT", "REPAIRED",
+           "SHARES", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
 STATEMENT = ("Corollary 3: if betahat > alpha in update (10), then for all t such that W(p_t, [x]_i) <= c* for some X_i, "
              "and all a in A_chat(p_t, [x]_i), P[h*([x]_i, a) != 1] <= |H| (1 - lambda)^t, lambda = eps (1 - c*)/2.")
 REPAIRED = ("With Assumption 1 and |A| = 2 (update (10) is then (6)), chat > c*, the condition at every step before t and "
             "C_0 for |H|: P[some a in A_chat(p_t, .) is not optimal, and min W(p_tau) <= c* for all tau < t] <= "
             "C_0 (1 - lambda)^t.")
+PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
+SHARES = {"frozen": 1, "printed": 2, "repaired": 2}
+MIN_INSTANCES = 100
+"""Instances (over the three searches) below which the verdict is not settled."""
+DEFAULT_BUDGET = 300
+TAU = 4
 
-def _events(inst, c_star, c_hat, T, clock=None):
+
+def _events(inst, c_star, c_hat, T):
     low = lambda p: min(weighted_prediction(scores(inst, p))) <= c_star + inst.tol  # noqa: E731
     wrong = lambda p: any(wrong_in_predicted(inst, p, i, c_hat) for i in range(inst.N))  # noqa: E731
-    return two_readings(inst, "alg3", c_star, c_hat, T, wrong, low, clock)
+    return two_readings(inst, "alg3", c_star, c_hat, T, wrong, low)
 
 
-@evaluator("corollary3")
-def _evaluate(data):
+def evaluate(data):
+    """Exact probability of the reading's event at ``t`` against its bound."""
     inst = Instance.from_json(data)
     c_star, c_hat = Fraction(data["c_star"]), Fraction(data["c_hat"])
     _, lam = rate(inst, c_star, "corollary3")
@@ -72,8 +82,7 @@ def crossing_time(inst, lam, q):
     return max(0, math.floor(math.log(inst.K / float(q)) / -math.log1p(-float(lam)))) + 1
 
 
-@evaluator("corollary3_frozen")
-def _evaluate_frozen(data):
+def evaluate_frozen(data):
     """``q`` (a lower bound of the event's probability at every ``t >= tau``) against ``|H| (1 - lambda)^t``."""
     inst = Instance.from_json(data)
     c_star, c_hat = Fraction(data["c_star"]), Fraction(data["c_hat"])
@@ -81,16 +90,11 @@ def _evaluate_frozen(data):
     return frozen_wrong_low(inst, c_star, c_hat, data["tau"]), bounds_at(inst, lam, data["t"])[0], "<="
 
 
-def _frozen_search(rng, seconds, tau=4):
+def _frozen_search(rng, quota, tau=TAU):
     """Printed setting: instances whose wrong stops persist while the condition holds."""
-    clock = Clock(seconds)
-    tried, found, best = 0, 0, None
-    while tried < 2 or not clock.expired():
-        sampled = _sample(rng, False, ("uniform", "random", "skewed", "tied")[tried % 4])
-        if sampled is None:
-            continue
-        inst, c_star, c_hat = sampled
-        tried += 1
+    found, best = 0, None
+    sample = lambda r: _sample(r, False, PRIOR_KINDS[quota.used % len(PRIOR_KINDS)])  # noqa: E731
+    for inst, c_star, c_hat in draws(sample, rng, quota):
         q = frozen_wrong_low(inst.as_float(), float(c_star), float(c_hat), tau)
         if q > 1e-9:
             found += 1
@@ -98,12 +102,12 @@ def _frozen_search(rng, seconds, tau=4):
             if best is None or cost < best[0]:
                 best = (cost, inst, c_star, c_hat)
     if best is None:
-        return tried, found, None
+        return found, None
     _, inst, c_star, c_hat = best
     _, lam = rate(inst, c_star, "corollary3")
     q = frozen_wrong_low(inst, c_star, c_hat, tau)
     t = max(tau, crossing_time(inst, lam, q))
-    return tried, found, make_witness(
+    return found, make_witness(
         "corollary3_frozen", f"Algorithm 3 (chat = {c_hat} <= c* = {c_star}) stops by t = {tau} with a non-optimal "
         f"action in A_chat and min W <= c* with probability q; the run stays stopped, so at t = {t} the event still "
         f"has probability >= q > |H|(1 - lambda)^t", {**inst.to_json(), "c_star": str(c_star), "c_hat": str(c_hat),
@@ -128,46 +132,35 @@ def _sample(rng, repaired, kind):
     return inst, lo, c_hats[int(rng.integers(len(c_hats)))]
 
 
-def _run(rng, seconds, repaired, readings):
-    clock = Clock(seconds)
-    worst, found, tried = {r: math.inf for r in readings}, {}, 0
-    while tried < 2 or not clock.expired():
-        sampled = _sample(rng, repaired, ("uniform", "random", "skewed", "tied")[tried % 4])
-        if sampled is None:
-            continue
-        inst, c_star, c_hat = sampled
-        tried += 1
-        _, lam = rate(inst, c_star, "corollary3")
-        f = inst.as_float()
-        curves = _events(f, float(c_star), float(c_hat), horizon(inst, lam), clock=clock)
-        for reading in readings:
-            event, const = reading.split(", ")
-            P = curves[event]
-            gaps, bad = bound_gaps(f, float(lam), P, const == "C_0", 1e-9)
-            worst[reading] = min(worst[reading], min(gaps))
-            if bad is not None and (reading not in found or bad < found[reading][3]):
-                found[reading] = (inst, c_star, c_hat, bad)
-    witnesses = {}
-    for reading, (inst, c_star, c_hat, t) in found.items():
-        w = make_witness("corollary3", f"Algorithm 3 (chat = {c_hat}): the event of '{reading}' exceeds the bound at "
-                         f"t = {t}", {**inst.to_json(), "c_star": str(c_star), "c_hat": str(c_hat), "t": t,
-                                      "reading": reading})
-        if not w.holds:
-            witnesses[reading] = w
-    return tried, worst, witnesses
+def _witness(reading, inst, key, t):
+    c_star, c_hat = key
+    return make_witness("corollary3", f"Algorithm 3 (chat = {c_hat}): the event of '{reading}' exceeds the bound at "
+                        f"t = {t}", {**inst.to_json(), "c_star": str(c_star), "c_hat": str(c_hat), "t": t,
+                                     "reading": reading})
 
 
-def check(rng=None, budget=12.0):
-    """Exact DP of Algorithm 3 in the printed setting and in the repaired one."""
+def _run(rng, quota, repaired, readings):
+    sample = lambda r: _sample(r, repaired, PRIOR_KINDS[quota.used % len(PRIOR_KINDS)])  # noqa: E731
+    cases = ((inst, rate(inst, c_star, "corollary3")[1], (c_star, c_hat))
+             for inst, c_star, c_hat in draws(sample, rng, quota))
+    curves = lambda f, key, lam: _events(f, float(key[0]), float(key[1]), horizon(f, lam))  # noqa: E731
+    return search_readings(cases, readings, curves, _witness)
+
+
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None):
+    """Exact DP of Algorithm 3 in the printed setting and in the repaired one, ``budget`` instances in all."""
     rng = as_generator(rng)
-    f_tried, f_found, frozen = _frozen_search(rng, 0.2 * budget)
-    tried, worst, witnesses = _run(rng, 0.4 * budget, False, ("at t, |H|", "every step, C_0"))
+    quotas = {k: Quota(n, deadline) for k, n in zip(SHARES, split(check_budget(budget, "corollary3.check"),
+                                                                   tuple(SHARES.values())))}
+    f_found, frozen = _frozen_search(rng, quotas["frozen"])
+    tried, worst, witnesses = _run(rng, quotas["printed"], False, ("at t, |H|", "every step, C_0"))
     if frozen is not None and not frozen.holds:
         witnesses["frozen wrong stop"] = frozen
-    r_tried, r_worst, r_witnesses = _run(rng, 0.4 * budget, True, ("every step, C_0",))
+    r_tried, r_worst, r_witnesses = _run(rng, quotas["repaired"], True, ("every step, C_0",))
     printed_ok = "at t, |H|" not in witnesses and "frozen wrong stop" not in witnesses
     repaired_ok = not r_witnesses
-    evidence = (f"Frozen wrong stops: {f_found}/{f_tried} random instances of the printed setting stop by t = 4 "
+    f_tried = quotas["frozen"].used
+    evidence = (f"Frozen wrong stops: {f_found}/{f_tried} random instances of the printed setting stop by t = {TAU} "
                 f"with a non-optimal action in A_chat while min W <= c*, with probability q > 0 that no later step "
                 f"changes, so the printed bound (which tends to 0) fails from some t on. Exact DP of Algorithm 3 until "
                 f"the bounds fall below 1/4 (at most 40 steps). Printed setting ({tried} instances, several optimal "
@@ -175,9 +168,14 @@ def check(rng=None, budget=12.0):
                 f"every-step C_0 reading {worst['every step, C_0']:.3g}; violated readings: "
                 f"{', '.join(witnesses) or 'none'}. Repaired setting ({r_tried} instances, Assumption 1, |A| = 2, "
                 f"chat > c*): worst margin {r_worst['every step, C_0']:.3g}.")
-    return CheckResult(id="corollary3", title="Corollary 3", statement=STATEMENT, repaired=REPAIRED,
-                       verdict=verdict_of(printed_ok, repaired_ok), instances=tried + r_tried,
-                       worst_margin=min(worst["at t, |H|"], float(frozen.sides[1] - frozen.sides[0]) if frozen
-                                        else math.inf), repaired_margin=r_worst["every step, C_0"], evidence=evidence,
-                       witnesses=tuple(witnesses.values()) + tuple(r_witnesses.values()),
-                       details={"printed": worst, "repaired": r_worst, "violated_readings": sorted(witnesses)})
+    searched = sum(q.used for q in quotas.values())
+    cut = any(q.cut for q in quotas.values())
+    reason = shortfall(searched, MIN_INSTANCES, cut_by_clock=cut)
+    return conclude(id="corollary3", title="Corollary 3", statement=STATEMENT, repaired=REPAIRED,
+                    printed_ok=printed_ok, repaired_ok=repaired_ok, reason=reason, instances=searched,
+                    worst_margin=min(worst["at t, |H|"], float(frozen.sides[1] - frozen.sides[0]) if frozen
+                                     else math.inf), repaired_margin=r_worst["every step, C_0"], evidence=evidence,
+                    witnesses=tuple(witnesses.values()) + tuple(r_witnesses.values()),
+                    details={"printed": worst, "repaired": r_worst, "violated_readings": sorted(witnesses),
+                             "frozen_tried": f_tried, "frozen_found": f_found},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=cut)

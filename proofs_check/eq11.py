@@ -9,6 +9,10 @@ order is the order of the exponents). The corrected form, ``u ~ N(r*(x), sigma/2
 :meth:`gbs_theory.belief.Belief.update_reward`, and its drift is verified:
 ``E[(u - r_k)^2 - (u - r*)^2] = (r* - r_k)^2 > 0`` (Gauss-Hermite quadrature, exact for
 this quadratic), so the log odds of r* against every other reward grow.
+
+Unit of budget: one random triple ``(u, r_a, r_b)`` (and, for the first
+:data:`LIBRARY_SPACES`, one random space on which the library's update is compared). At
+least :data:`MIN_INSTANCES` are needed for a verdict.
 """
 
 from fractions import Fraction
@@ -19,10 +23,11 @@ from gbs_theory._rng import as_generator
 
 from . import library
 from .instances import random_signs, to_space
-from .result import CheckResult, verdict_of
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws
+from .witness import make_witness
 
-__all__ = ["check", "STATEMENT", "REPAIRED"]
+__all__ = ["check", "evaluate_order", "evaluate_mass", "STATEMENT", "REPAIRED", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
 STATEMENT = ("Eq. (11): P[u | x, r*] is proportional to exp((u - r*(x))^2 / sigma), and the update is p_t(r_k) "
              "proportional to exp((u_t - r_k(x))^2 / sigmahat) p_(t-1)(r_k), sigmahat >= sigma.")
@@ -30,15 +35,19 @@ REPAIRED = ("P[u | x, r*] proportional to exp(-(u - r*(x))^2 / sigma), i.e. u ~ 
             "proportional to exp(-(u_t - r_k(x))^2 / sigmahat) p_(t-1)(r_k).")
 
 
-@evaluator("eq11_order")
-def _evaluate_order(data):
+MIN_INSTANCES = 100
+"""Random triples below which the verdict is not settled."""
+DEFAULT_BUDGET = 200
+LIBRARY_SPACES = 50
+
+
+def evaluate_order(data):
     """Printed log-weights (sign ``s``) of the nearer and the farther reward; the nearer must not get less."""
     u, near, far, s = (Fraction(data[k]) for k in ("u", "near", "far", "sign"))
     return s * (u - near) ** 2, s * (u - far) ** 2, ">="
 
 
-@evaluator("eq11_mass")
-def _evaluate_mass(data):
+def evaluate_mass(data):
     """Lower bound ``2L/Z`` of the printed kernel's mass on ``[r - L, r + L]`` after dividing by ``Z``; a density has <= 1."""
     return 2 * Fraction(data["L"]) / Fraction(data["Z"]), 1, "<="
 
@@ -50,7 +59,13 @@ def _drift_quadrature(r_star, r_k, sigma):
     return float(np.sum(weights * ((u - r_k) ** 2 - (u - r_star) ** 2)) / np.sqrt(np.pi))
 
 
-def check(rng=None, budget=2.0, atol=1e-9):
+def _triple(rng):
+    u, a, b = (Fraction(int(v), 4) for v in rng.integers(-20, 21, size=3))
+    near, far = sorted((a, b), key=lambda r: abs(u - r))
+    return None if abs(u - near) == abs(u - far) else (u, a, b, near, far)
+
+
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None, atol=1e-9):
     """Exact order of the printed update, normalisability, and the corrected update against the library."""
     rng = as_generator(rng)
     witnesses = [
@@ -60,22 +75,20 @@ def check(rng=None, budget=2.0, atol=1e-9):
                      "interval: it is not a density", {"L": str(10**6), "Z": str(10**6)}),
         make_witness("eq11_order", "With the sign corrected, the matching reward gets more weight",
                      {"u": "1", "near": "1", "far": "4", "sign": "-1"})]
-    n, compared, wrong_order, drift_dev = 200, 0, 0, 0.0
-    for _ in range(n):
-        u, a, b = (Fraction(int(v), 4) for v in rng.integers(-20, 21, size=3))
-        near, far = sorted((a, b), key=lambda r: abs(u - r))
-        if abs(u - near) == abs(u - far):
-            continue
-        compared += 1
+    quota = Quota(check_budget(budget, "eq11.check"), deadline)
+    wrong_order, drift_dev = 0, 0.0
+    for u, a, b, near, far in draws(_triple, rng, quota):
         wrong_order += (u - near) ** 2 < (u - far) ** 2   # printed: exponent of near is smaller
         sigma = float(rng.uniform(0.1, 3))
         drift_dev = max(drift_dev, abs(_drift_quadrature(float(a), float(b), sigma) - float((a - b) ** 2)))
+    compared = quota.used
     belief = library.module("belief")
     lib_dev, lib_note = None, library.missing_note("belief")
     if belief is not None:
-        lib_dev = _library_deviation(belief, rng)
+        spaces = min(compared, LIBRARY_SPACES)
+        lib_dev = _library_deviation(belief, rng, spaces)
         lib_note = (f"The library's Belief.update_reward agrees with p(r_k) proportional to exp(-(u - r_k)^2/sigmahat) "
-                    f"p(r_k) within {lib_dev:.2g} on 50 random spaces.")
+                    f"p(r_k) within {lib_dev:.2g} on {spaces} random spaces.")
     printed_ok = all(w.holds for w in witnesses[:2])
     repaired_ok = witnesses[2].holds and drift_dev < atol and (lib_dev is None or lib_dev < atol)
     evidence = (f"In rationals: on {compared} random (u, r_near, r_far) at different distances the printed update ranks "
@@ -83,15 +96,18 @@ def check(rng=None, budget=2.0, atol=1e-9):
                 f"its mass on [r - L, r + L] is >= 2L and no constant normalises it (witness). Corrected form: the "
                 f"expected change of the log odds of r* against r_k is (r* - r_k)^2/sigmahat > 0 (quadrature deviation "
                 f"{drift_dev:.2g}), so the posterior concentrates on r*. " + lib_note)
-    return CheckResult(id="eq11", title="Eq. (11) (reward feedback)", statement=STATEMENT, repaired=REPAIRED,
-                       verdict=verdict_of(printed_ok, repaired_ok), instances=compared, worst_margin=-1.0 if wrong_order
-                       else 0.0, repaired_margin=-(lib_dev or 0.0), evidence=evidence, witnesses=tuple(witnesses),
-                       details={"wrong_order": wrong_order, "drift_deviation": drift_dev, "library_deviation": lib_dev})
+    reason = shortfall(compared, MIN_INSTANCES, cut_by_clock=quota.cut)
+    return conclude(id="eq11", title="Eq. (11) (reward feedback)", statement=STATEMENT, repaired=REPAIRED,
+                    printed_ok=printed_ok, repaired_ok=repaired_ok, reason=reason, instances=compared,
+                    worst_margin=-1.0 if wrong_order else 0.0, repaired_margin=-(lib_dev or 0.0), evidence=evidence,
+                    witnesses=tuple(witnesses),
+                    details={"wrong_order": wrong_order, "drift_deviation": drift_dev, "library_deviation": lib_dev},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=quota.cut)
 
 
-def _library_deviation(belief, rng, sigma_hat=0.7):
+def _library_deviation(belief, rng, n, sigma_hat=0.7):
     dev = 0.0
-    for _ in range(50):
+    for _ in range(n):
         signs = random_signs(rng, K=(2, 4), N=(2, 4), A=(2, 3))
         K, X = len(signs), len(signs[0])
         rewards = rng.normal(size=(K, X))

@@ -4,7 +4,11 @@
 by enumerating the answers (eq. 17), and compared in rationals with eq. (9), with the
 closed form of claim 2, and with the factorisation printed at the end of Appendix A.3.
 The library's :func:`gbs_theory.bounds.epsilon`, ``epsilon_printed`` and
-``expected_eta`` are compared with the same exact values.
+``expected_eta`` are compared with the same exact values
+(:func:`~proofs_check.exact.expected_eta_exact`).
+
+Unit of budget: one random (instance, cell). At least :data:`MIN_INSTANCES` are needed
+for a verdict.
 """
 
 import numpy as np
@@ -12,13 +16,14 @@ import numpy as np
 from gbs_theory._rng import as_generator
 
 from . import library
-from .exact import Instance, answer_probs, epsilon_closed_form, epsilon_eq9
+from .exact import Instance, approval, epsilon_closed_form, epsilon_eq9, expected_eta_exact
 from .instances import random_instance, to_noise
-from .result import CheckResult, verdict_of
-from .search import Clock
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws
+from .witness import make_witness
 
-__all__ = ["check", "expected_eta", "identity_side", "printed_side"]
+__all__ = ["check", "identity_side", "printed_side", "evaluate_printed", "evaluate_identity", "MIN_INSTANCES",
+           "DEFAULT_BUDGET"]
 
 STATEMENT = ("Appendix A.3 and eq. (9): E[eta | F_t, x] = 1 - (1 - delta(a*)) eps(x), eps(x) = gamma*(gammahat - "
              "betahat)/gammahat + beta*(betahat - gammahat)/betahat = (gamma* - beta*)(gamma*/gammahat - "
@@ -28,21 +33,13 @@ REPAIRED = ("The same with the factor (gammahat - betahat) in place of (gamma* -
             "(Assumption 1, update (6)).")
 
 
-def _delta(inst, p, i):
-    return [sum(p[k] for k in range(inst.K) if inst.signs[k][i][a] > 0) for a in range(inst.A)]
-
-
-def expected_eta(inst, p, i):
-    """``sum_a P*(a) eta(a)``, eqs. (16)-(17), from the definitions."""
-    d = _delta(inst, p, i)
-    star = inst.signs[inst.true][i]
-    return sum(pa * (d[a] * inst.gamma_hat + (1 - d[a]) * inst.beta_hat)
-               / (inst.gamma_hat if star[a] > 0 else inst.beta_hat)
-               for a, pa in enumerate(answer_probs(inst, i)))
+MIN_INSTANCES = 200
+"""Instances below which the verdict is not settled."""
+DEFAULT_BUDGET = 3000
 
 
 def _one_minus_delta_star(inst, p, i):
-    return 1 - _delta(inst, p, i)[inst.signs[inst.true][i].index(1)]
+    return 1 - approval(inst, p, i)[inst.signs[inst.true][i].index(1)]
 
 
 def identity_side(inst, p, i):
@@ -57,31 +54,37 @@ def printed_side(inst, p, i):
     return 1 - _one_minus_delta_star(inst, p, i) * (gs - bs) * (gs / gh - bs / bh)
 
 
-@evaluator("eta_printed_factor")
-def _evaluate_printed(data):
+def evaluate_printed(data):
+    """Exact ``E[eta | F_t, x]`` against the printed factorisation."""
     inst = Instance.from_json(data)
-    return expected_eta(inst, inst.prior, data["cell"]), printed_side(inst, inst.prior, data["cell"]), "=="
+    return expected_eta_exact(inst, inst.prior, data["cell"]), printed_side(inst, inst.prior, data["cell"]), "=="
 
 
-@evaluator("eta_identity")
-def _evaluate_identity(data):
+def evaluate_identity(data):
+    """Exact ``E[eta | F_t, x]`` against ``1 - (1 - delta(a*)) eps(x)`` with eq. (9)."""
     inst = Instance.from_json(data)
-    return expected_eta(inst, inst.prior, data["cell"]), identity_side(inst, inst.prior, data["cell"]), "=="
+    return expected_eta_exact(inst, inst.prior, data["cell"]), identity_side(inst, inst.prior, data["cell"]), "=="
 
 
 def _library_deviation(bounds, inst, i):
     """Largest |library - exact| over epsilon, epsilon_printed and expected_eta."""
     noise = to_noise(inst)
     gs, bs, gh, bh = inst.gamma_star, inst.beta_star, inst.gamma_hat, inst.beta_hat
-    d = _delta(inst, inst.prior, i)
+    d = approval(inst, inst.prior, i)
     optimal = np.array(inst.signs[inst.true][i]) > 0
     pairs = ((bounds.epsilon(noise), epsilon_closed_form(bs, bh, gh)),
              (bounds.epsilon_printed(noise), (gs - bs) * (gs / gh - bs / bh)),
-             (bounds.expected_eta(noise, [float(v) for v in d], optimal), expected_eta(inst, inst.prior, i)))
+             (bounds.expected_eta(noise, [float(v) for v in d], optimal), expected_eta_exact(inst, inst.prior, i)))
     return max(abs(float(lib) - float(ex)) for lib, ex in pairs)
 
 
-def check(rng=None, budget=5.0, atol=1e-9):
+def _draw(rng, quota):
+    sane = quota.used % 2 == 0  # half the instances in beta* <= betahat <= 1/m, where witnesses are taken
+    inst = random_instance(rng, region="repaired" if sane else "printed", K=(2, 5), N=(1, 3), A=(2, 4))
+    return sane, inst, int(rng.integers(inst.N))
+
+
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None, atol=1e-9):
     """Compare the exact one-step factor with eq. (9), the closed form and the printed factorisation.
 
     Every comparison is exact (Fractions); ``atol`` only bounds the library's float
@@ -89,16 +92,12 @@ def check(rng=None, budget=5.0, atol=1e-9):
     """
     rng = as_generator(rng)
     bounds = library.module("bounds")
-    clock = Clock(budget)
-    tried = identity_fail = closed_fail = printed_fail = 0
+    quota = Quota(check_budget(budget, "eq9.check"), deadline)
+    identity_fail = closed_fail = printed_fail = 0
     printed_witness = identity_witness = None
     lib_dev = printed_gap = identity_gap = 0.0
-    while tried < 20 or not clock.expired():
-        sane = tried % 2 == 0  # half the instances in beta* <= betahat <= 1/m, where witnesses are taken
-        inst = random_instance(rng, region="repaired" if sane else "printed", K=(2, 5), N=(1, 3), A=(2, 4))
-        i = int(rng.integers(inst.N))
-        exact = expected_eta(inst, inst.prior, i)
-        tried += 1
+    for sane, inst, i in draws(lambda r: _draw(r, quota), rng, quota):
+        exact = expected_eta_exact(inst, inst.prior, i)
         identity_gap = max(identity_gap, float(abs(exact - identity_side(inst, inst.prior, i))))
         printed_gap = max(printed_gap, float(abs(exact - printed_side(inst, inst.prior, i))))
         identity_fail += exact != identity_side(inst, inst.prior, i)
@@ -115,6 +114,7 @@ def check(rng=None, budget=5.0, atol=1e-9):
                                             data)
         if bounds is not None:
             lib_dev = max(lib_dev, _library_deviation(bounds, inst, i))
+    tried = quota.used
     printed_ok = printed_fail == 0 and identity_fail == 0
     repaired_ok = identity_fail == 0 and closed_fail == 0
     lib_note = (f"The library's epsilon, epsilon_printed and expected_eta deviate from the exact values by at most "
@@ -126,11 +126,14 @@ def check(rng=None, budget=5.0, atol=1e-9):
                 f"times; the printed factorisation with (gamma* - beta*) differed {printed_fail} times (it agrees only "
                 f"when betahat = beta*). " + lib_note)
     witnesses = tuple(w for w in (printed_witness, identity_witness) if w is not None)
-    return CheckResult(id="eq9", title="Eq. (9) / Appendix A.3", statement=STATEMENT, repaired=REPAIRED,
-                       verdict=verdict_of(printed_ok, repaired_ok and (bounds is None or lib_dev <= atol)),
-                       instances=tried, worst_margin=-printed_gap, repaired_margin=-identity_gap, evidence=evidence, witnesses=witnesses,
-                       details={"identity_failures": identity_fail, "closed_form_failures": closed_fail,
-                                "printed_factor_failures": printed_fail, "library_max_deviation": lib_dev})
+    reason = shortfall(tried, MIN_INSTANCES, cut_by_clock=quota.cut)
+    return conclude(id="eq9", title="Eq. (9) / Appendix A.3", statement=STATEMENT, repaired=REPAIRED,
+                    printed_ok=printed_ok, repaired_ok=repaired_ok and (bounds is None or lib_dev <= atol),
+                    reason=reason, instances=tried, worst_margin=-printed_gap, repaired_margin=-identity_gap,
+                    evidence=evidence, witnesses=witnesses,
+                    details={"identity_failures": identity_fail, "closed_form_failures": closed_fail,
+                             "printed_factor_failures": printed_fail, "library_max_deviation": lib_dev},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=quota.cut)
 
 
 def _size(w):

@@ -5,7 +5,7 @@ Every function here works on plain Python numbers, so the same code runs on
 counterexample) and on ``float`` (fast, for the search; ties within ``tol``). Witnesses
 are always recomputed with Fractions before they are reported.
 
-Definitions follow ``../shared/theory.md``: ``f(p, i, a) = sum_h p(h) h(i, a)`` (eq. 14),
+Definitions follow docs/theory/setting.md: ``f(p, i, a) = sum_h p(h) h(i, a)`` (eq. 14),
 ``W(p, i) = max_a f``, ``A*(p, i) = argmax_a f`` (a set), the update of eqs. (6)/(10)
 ``p'(h) ∝ p(h) gammahat^[h(i,a)=1] betahat^[h(i,a)=-1]``, ``C_t = (1 - p_t(h*)) / p_t(h*)``.
 
@@ -29,11 +29,13 @@ from gbs_theory.errors import SolverError
 __all__ = ["Instance", "FLOAT_TOL", "scores", "weighted_prediction", "predicted_sets", "answer_probs",
            "posterior", "odds", "expected_next", "one_step_ratio", "epsilon_closed_form", "epsilon_eq9",
            "neighbour_counts", "neighborliness", "query_options", "run_distribution", "error_probability",
-           "map_is_wrong", "belief_of", "GameValue",
-           "game_value", "coherence_exact", "nowak_exact", "rational"]
+           "map_is_wrong", "belief_of", "GameValue", "game_value", "coherence_exact", "nowak_exact", "rational",
+           "has_constant_action", "wrong_in_predicted", "one_step_margin", "worst_cell", "approval",
+           "expected_eta_exact"]
 
 FLOAT_TOL = 1e-12
 RULES = ("alg1_printed", "alg1_repaired", "alg2", "alg3")
+MODELS = ("per_action", "aggregated")
 
 
 def rational(x, max_denominator=10**6):
@@ -109,9 +111,60 @@ class Instance:
 
     @classmethod
     def from_json(cls, d):
-        return cls(signs=tuple(tuple(tuple(int(v) for v in row) for row in h) for h in d["signs"]),
-                   prior=tuple(Fraction(v) for v in d["prior"]), true=int(d["true"]), model=d["model"],
-                   **{n: Fraction(d[n]) for n in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")})
+        """The instance of a witness's JSON data, every field checked against its rule.
+
+        Raises
+        ------
+        InvalidInputError
+            Naming the field: ``signs`` must be a (K, N, A) table of +-1 with A >= 2,
+            ``prior`` K probabilities summing to 1, ``true`` an index with positive prior,
+            ``model`` one of :data:`MODELS`, the noise values in [0, 1] (``gammahat`` and
+            ``betahat`` positive) and normalised as the model requires.
+        """
+        owner = "a witness instance"
+        signs = d["signs"]
+        if not (isinstance(signs, list) and signs and all(isinstance(h, list) and h for h in signs)):
+            fail("signs", owner, "be a non-empty (K, N, A) table of +1/-1", repr(signs)[:80])
+        N, A = len(signs[0]), len(signs[0][0]) if isinstance(signs[0][0], list) else 0
+        if A < 2 or any(len(h) != N or any(not isinstance(r, list) or len(r) != A or
+                                           any(v not in (1, -1) or isinstance(v, bool) for v in r) for r in h)
+                        for h in signs):
+            fail("signs", owner, "be a (K, N, A) table of +1/-1 with A >= 2", repr(signs)[:80])
+        prior = tuple(_fraction(v, "prior", owner) for v in _list(d["prior"], "prior", owner))
+        if len(prior) != len(signs) or any(not 0 <= v <= 1 for v in prior) or sum(prior) != 1:
+            fail("prior", owner, f"be {len(signs)} probabilities summing to 1", repr(d["prior"]))
+        true = d["true"]
+        if isinstance(true, bool) or not isinstance(true, int) or not 0 <= true < len(signs) or prior[true] == 0:
+            fail("true", owner, f"be an index in 0..{len(signs) - 1} with positive prior", repr(true))
+        if d["model"] not in MODELS:
+            fail("model", owner, f"be one of {MODELS}", repr(d["model"]))
+        noise = {n: _fraction(d[n], n, owner) for n in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")}
+        for n, v in noise.items():
+            if not (0 < v <= 1 if n.endswith("hat") else 0 <= v <= 1):
+                fail(n, owner, f"satisfy {'0 < ' if n.endswith('hat') else '0 <= '}{n} <= 1", repr(d[n]))
+        others = A - 1 if d["model"] == "per_action" else 1
+        for g, b in (("gamma_star", "beta_star"), ("gamma_hat", "beta_hat")):
+            if noise[g] + others * noise[b] != 1:
+                fail(g, owner, f"satisfy {g} + {others} {b} = 1 ({d['model']} model, {A} actions)",
+                     f"{d[g]} with {b} = {d[b]}")
+        return cls(signs=tuple(tuple(tuple(r) for r in h) for h in signs), prior=prior, true=true, model=d["model"],
+                   **noise)
+
+
+def _list(x, name, owner):
+    if not isinstance(x, list):
+        fail(name, owner, "be a list", repr(x))
+    return x
+
+
+def _fraction(x, name, owner):
+    """A fraction string (or an int) as a Fraction."""
+    if isinstance(x, bool) or not isinstance(x, (str, int)):
+        fail(name, owner, "be a fraction string such as '3/7'", repr(x))
+    try:
+        return Fraction(x)
+    except (ValueError, ZeroDivisionError):
+        fail(name, owner, "be a fraction string such as '3/7'", repr(x))
 
 
 def scores(inst, p):
@@ -412,3 +465,44 @@ def nowak_exact(signs, action=1):
     K, N = len(signs), len(signs[0])
     rows = [[s * signs[k][i][action] for i in range(N)] for k in range(K) for s in (1, -1)]
     return game_value(rows)
+
+
+def has_constant_action(signs):
+    """Whether some hypothesis has some action optimal in every cell (then c* = 1, claim 9)."""
+    return any(all(row[a] > 0 for row in h) for h in signs for a in range(len(signs[0][0])))
+
+
+def wrong_in_predicted(inst, p, i, c_hat):
+    """Theorem 3's event ``E(i)``: some action with ``f(p, i, a) > chat`` is not optimal for h* at cell i."""
+    f = scores(inst, p)[i]
+    return any(v > c_hat and inst.signs[inst.true][i][a] < 0 for a, v in enumerate(f))
+
+
+def one_step_margin(inst):
+    """``min_x (C_t - E[C_{t+1} | F_t, x]) / C_t`` at ``p_t = prior`` (negative: Lemma 2 fails)."""
+    p = inst.prior
+    c = odds(p, inst.true)
+    return min((c - expected_next(inst, p, i)) / c for i in range(inst.N))
+
+
+def worst_cell(inst):
+    """The query cell with the largest ``E[C_1 | F_0, x_1]`` at ``p_0`` = the prior."""
+    return max(range(inst.N), key=lambda i: expected_next(inst, inst.prior, i))
+
+
+def approval(inst, p, i):
+    """``delta(a) = sum_{h: h(i, a) = 1} p(h)`` for every action at cell ``i`` (Appendix A.3), length A."""
+    return [sum(p[k] for k in range(inst.K) if inst.signs[k][i][a] > 0) for a in range(inst.A)]
+
+
+def expected_eta_exact(inst, p, i):
+    """``E[eta | F_t, x = i] = sum_a P*(a) eta(a)``, eqs. (16)-(17), from the definitions.
+
+    The exact counterpart of :func:`gbs_theory.bounds.expected_eta` (which takes the
+    noise model and ``delta`` in floats).
+    """
+    d = approval(inst, p, i)
+    star = inst.signs[inst.true][i]
+    return sum(pa * (d[a] * inst.gamma_hat + (1 - d[a]) * inst.beta_hat)
+               / (inst.gamma_hat if star[a] > 0 else inst.beta_hat)
+               for a, pa in enumerate(answer_probs(inst, i)))

@@ -30,11 +30,13 @@ from gbs_theory.noise import NoiseModel
 
 from .exact import Instance
 
-__all__ = ["REGIONS", "DENOMINATOR", "canonical_signs", "random_signs", "random_prior", "random_betas", "noise_values",
-           "random_instance", "instances", "to_space", "to_noise"]
+__all__ = ["REGIONS", "DENOMINATOR", "C_HATS", "canonical_signs", "random_signs", "random_prior", "beta_ranges",
+           "random_betas", "noise_values", "random_instance", "instances", "to_space", "to_noise"]
 
 REGIONS = ("printed", "repaired", "informative", "strict", "exact", "below", "above", "flat")
 DENOMINATOR = 60
+C_HATS = (Fraction(0), Fraction(1, 5), Fraction(1, 2), Fraction(4, 5))
+"""The thresholds ``chat`` of Algorithm 3 that Theorem 3 and Corollary 3 are checked with."""
 
 
 def canonical_signs(signs):
@@ -85,22 +87,38 @@ def noise_values(bs, bh, m, model="per_action"):
     return (1 - (mm - 1) * bs, bs, 1 - (mm - 1) * bh, bh)
 
 
-def random_betas(rng, region, m):
-    """Draw ``(beta*, betahat)`` as multiples of 1/DENOMINATOR in ``region``."""
+def beta_ranges(region, m):
+    """The integer ranges of ``(beta*, betahat)`` in units of 1/DENOMINATOR for ``region``.
+
+    Returns ``(bs_range, bh_range)``: ``bs_range = (lo, hi)`` inclusive, and
+    ``bh_range(bs) = (lo, hi)`` inclusive, which depends on the drawn ``beta*``.
+    """
     D = DENOMINATOR
     top = D // m                       # betahat = 1/m
     cap = D // (m - 1)                 # betahat = 1/(m-1), gammahat = 0
-    draw = lambda lo, hi: int(rng.integers(lo, hi + 1))  # noqa: E731
     if region == "below":
-        bs = draw(2, top - 1)
-        return Fraction(bs, D), Fraction(draw(1, bs - 1), D)
-    bs = draw(0, top - 2)
+        return (2, top - 1), lambda bs: (1, bs - 1)
     if region == "exact":
-        bh = max(bs, 1)
-        return Fraction(bh, D), Fraction(bh, D)
-    lo, hi = {"printed": (bs, cap - 1), "repaired": (bs, top), "informative": (bs, top - 1),
-              "strict": (bs + 1, top - 1), "above": (top + 1, cap - 1), "flat": (top, top)}[region]
-    return Fraction(bs, D), Fraction(draw(max(lo, 1), hi), D)
+        return (0, top - 2), lambda bs: (max(bs, 1), max(bs, 1))
+    lo_hi = {"printed": lambda bs: (bs, cap - 1), "repaired": lambda bs: (bs, top),
+             "informative": lambda bs: (bs, top - 1), "strict": lambda bs: (bs + 1, top - 1),
+             "above": lambda bs: (top + 1, cap - 1), "flat": lambda bs: (top, top)}[region]
+    return (0, top - 2), lambda bs: (max(lo_hi(bs)[0], 1), lo_hi(bs)[1])
+
+
+def _betas(draw_int, region, m):
+    """``(beta*, betahat)`` with ``draw_int(lo, hi)`` choosing each integer (exact region: beta* = betahat)."""
+    bs_range, bh_range = beta_ranges(region, m)
+    bs = draw_int(*bs_range)
+    bh = draw_int(*bh_range(bs))
+    if region == "exact":
+        bs = bh
+    return Fraction(bs, DENOMINATOR), Fraction(bh, DENOMINATOR)
+
+
+def random_betas(rng, region, m):
+    """Draw ``(beta*, betahat)`` as multiples of 1/DENOMINATOR in ``region``."""
+    return _betas(lambda lo, hi: int(rng.integers(lo, hi + 1)), region, m)
 
 
 def random_instance(rng, *, region="repaired", prior="random", model="per_action", **sign_kwargs):
@@ -116,8 +134,11 @@ def random_instance(rng, *, region="repaired", prior="random", model="per_action
 @st.composite
 def instances(draw, *, region="repaired", model="per_action", assumption1=True, max_K=4, max_N=4,
               max_A=3, min_A=2, prior="random"):
-    """Hypothesis strategy of instances (shrinks toward few hypotheses, cells and actions)."""
-    seed = draw(st.integers(0, 2**32 - 1))
+    """Hypothesis strategy of instances (shrinks toward few hypotheses, cells and actions, and small betas).
+
+    Every choice is drawn from hypothesis itself (no numpy seed inside), so shrinking works
+    on every part of the instance.
+    """
     K = draw(st.integers(2, max_K))
     N = draw(st.integers(1, max_N))
     A = draw(st.integers(min_A, max_A))
@@ -135,7 +156,7 @@ def instances(draw, *, region="repaired", model="per_action", assumption1=True, 
     else:
         w = draw(st.lists(st.integers(1, 9), min_size=k, max_size=k))
         p = tuple(Fraction(v, sum(w)) for v in w)
-    bs, bh = random_betas(np.random.default_rng(seed), region, A if model == "per_action" else 2)
+    bs, bh = _betas(lambda lo, hi: draw(st.integers(lo, hi)), region, A if model == "per_action" else 2)
     return Instance(signs=signs, prior=p, true=draw(st.integers(0, k - 1)),
                     **dict(zip(("gamma_star", "beta_star", "gamma_hat", "beta_hat"), noise_values(bs, bh, A, model))),
                     model=model)

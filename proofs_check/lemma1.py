@@ -12,6 +12,9 @@ When (1) fails, the proof asserts the existence of (P1) cells i, j and an action
 ``f(i, a) > c*`` and ``f(j, a) < -c*``, then (P2) of such a pair among k-neighbours. Both
 are tested and their failures recorded with the kind of space (Assumption 1 or not, the
 sign of c*, m).
+
+Unit of budget: one random space (with its 8 beliefs). At least :data:`MIN_INSTANCES`
+spaces are needed for a verdict.
 """
 
 from fractions import Fraction
@@ -22,11 +25,16 @@ from . import library
 from .exact import Instance, coherence_exact, neighbour_counts, neighborliness, predicted_sets, scores, \
     weighted_prediction
 from .instances import random_prior, random_signs, to_space
-from .result import CheckResult, verdict_of
-from .search import Clock
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws
+from .witness import make_witness
 
-__all__ = ["check", "lemma1_margin", "proof_step_pairs"]
+__all__ = ["check", "lemma1_margin", "proof_step_pairs", "evaluate_lemma", "evaluate_step", "MIN_INSTANCES",
+           "DEFAULT_BUDGET"]
+
+MIN_INSTANCES = 50
+"""Spaces (with certified c*) below which the verdict is not settled."""
+DEFAULT_BUDGET = 200
 
 STATEMENT = ("Lemma 1: if (X, H) is k-neighborly then for every p over H either some cell has W(p, [x]_i) <= c*, or "
              "some k-neighbour cells X_i, X_j have W(p, [x]_i) > c*, W(p, [x]_j) > c* and A*(p, [x]_i) != "
@@ -74,15 +82,14 @@ def _parse(data):
     return signs, tuple(Fraction(v) for v in data["prior"]), Fraction(data["c_star"]), data["k"]
 
 
-@evaluator("lemma1")
-def _evaluate_lemma(data):
+def evaluate_lemma(data):
+    """Lemma 1's exact margin (witness kind ``lemma1``) against 0."""
     signs, p, c, k = _parse(data)
     _check_c_star(signs, c)
     return lemma1_margin(signs, p, c, k), 0, ">="
 
 
-@evaluator("lemma1_step")
-def _evaluate_step(data):
+def evaluate_step(data):
     """Triples of the proof's step whose cells have equal A* (the proof says there are none)."""
     signs, p, c, k = _parse(data)
     _check_c_star(signs, c)
@@ -105,29 +112,28 @@ def _beliefs(rng, K):
         yield tuple(v / sum(w) for v in w)
 
 
-def check(rng=None, budget=8.0, atol=1e-7):
-    """Search spaces and beliefs for a violation of Lemma 1 and of the proof's step.
+def _space(rng):
+    a1 = bool(rng.integers(2))
+    signs = random_signs(rng, K=(2, 5), N=(2, 4), A=(2, 4), assumption1=a1)
+    lo, hi = coherence_exact(signs)[1]
+    return (a1, signs, lo) if lo == hi else None  # a certificate that is not tight is skipped
+
+
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None, atol=1e-7):
+    """Search ``budget`` spaces and their beliefs for a violation of Lemma 1 and of the proof's step.
 
     ``atol`` bounds the deviation of the library's c* from the certified value.
     """
     rng = as_generator(rng)
+    quota = Quota(check_budget(budget, "lemma1.check"), deadline)
     coherence = library.module("coherence")
-    clock = Clock(budget)
-    spaces = beliefs = undecided = violations = 0
+    beliefs = violations = 0
     worst = float("inf")
     step_fail = {}          # kind of space -> count of failures of P2 (when (1) fails)
     step_cases, missing = {}, {}
     step_witness, violation_witness, lib_dev = {}, None, 0.0
-    while spaces < 5 or not clock.expired():
-        a1 = bool(rng.integers(2))
-        signs = random_signs(rng, K=(2, 5), N=(2, 4), A=(2, 4), assumption1=a1)
-        (lo, hi) = coherence_exact(signs)[1]
-        if lo != hi:
-            undecided += 1
-            continue
-        c = lo
+    for a1, signs, c in draws(_space, rng, quota):
         k = neighborliness(signs)
-        spaces += 1
         if coherence is not None:
             lib_dev = max(lib_dev, abs(coherence.coherence(to_space(signs)).c_star - float(c)))
         m = len(signs[0][0])
@@ -152,6 +158,8 @@ def check(rng=None, budget=8.0, atol=1e-7):
                             "lemma1_step", f"All W > c*, and k-neighbours i, j with f(i, a) > c*, f(j, a) < -c* have "
                             f"the same A*, against the proof's 'which implies A* differ' ({kind})",
                             _data(signs, p, c, k))
+    spaces, undecided = quota.used, quota.rejected
+    reason = shortfall(spaces, MIN_INSTANCES, cut_by_clock=quota.cut)
     lib_note = (f"The library's coherence(hs).c_star deviates from the certified value by at most {lib_dev:.2g}."
                 if coherence is not None else library.missing_note("coherence"))
     table = "; ".join(f"{kind}: {step_fail.get(kind, 0)}/{n} (no such triple: {missing[kind]})"
@@ -163,12 +171,13 @@ def check(rng=None, budget=8.0, atol=1e-7):
                 f"f(j, a) < -c* include one with A*(i) = A*(j), so that 'which implies A* differ' fails, in "
                 f"(kind of space: failures/cases) {table}. " + lib_note)
     witnesses = tuple(([violation_witness] if violation_witness else []) + list(step_witness.values()))
-    return CheckResult(id="lemma1", title="Lemma 1", statement=STATEMENT, repaired=None,
-                       verdict=verdict_of(violations == 0), instances=beliefs, worst_margin=worst,
-                       repaired_margin=None, evidence=evidence, witnesses=witnesses,
-                       details={"spaces": spaces, "violations": violations, "step_failures": step_fail,
-                                "step_cases": step_cases, "no_triple": missing, "library_max_deviation": lib_dev,
-                                "library_checked": coherence is not None})
+    return conclude(id="lemma1", title="Lemma 1", statement=STATEMENT, repaired=None,
+                    printed_ok=violations == 0, reason=reason, instances=spaces, worst_margin=worst,
+                    repaired_margin=None, evidence=evidence, witnesses=witnesses, search_kind="random",
+                    min_instances=MIN_INSTANCES, cut_by_clock=quota.cut,
+                    details={"spaces": spaces, "beliefs": beliefs, "violations": violations,
+                             "step_failures": step_fail, "step_cases": step_cases, "no_triple": missing,
+                             "library_max_deviation": lib_dev, "library_checked": coherence is not None})
 
 
 def _size(signs):

@@ -5,56 +5,51 @@ every query cell ``x`` (so for every choice Algorithm 1 can make). Any prior is 
 ``p_0``, so a belief with full support is a valid ``F_0``. Three noise regions are
 searched (``theory.md``, claim 3): (7) as printed (``betahat >= beta*``, up to
 ``1/(m - 1)``), the repaired region ``beta* <= betahat <= 1/m``, and ``betahat < beta*``.
+
+Unit of budget: one (space, prior, noise) instance, split over the three regions as
+:data:`SHARES`. At least :data:`MIN_INSTANCES` are needed for a verdict.
 """
 
 from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
-from .exact import Instance, expected_next, odds
+from .exact import Instance, expected_next, odds, one_step_margin, worst_cell
 from .instances import instances, random_instance
-from .result import CheckResult, verdict_of
-from .search import search, shrink
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import check_budget, search, shrink, split
+from .witness import make_witness
 
-__all__ = ["check", "one_step_margin", "STATEMENT", "REPAIRED"]
+__all__ = ["check", "evaluate", "STATEMENT", "REPAIRED", "SHARES", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
 STATEMENT = ("Lemma 2: under (7) (betahat >= beta*, gammahat <= gamma*) in update (6), C_t = (1 - p_t(h*))/p_t(h*) "
              "is a non-negative supermartingale: E[C_{t+1} | F_t] <= C_t.")
 REPAIRED = ("Lemma 2 with beta* <= betahat <= 1/m (epsilon >= 0) under Assumption 1: E[C_{t+1} | F_t, x] <= C_t for "
             "every query cell x, hence for Algorithm 1's query.")
 SPACES = dict(K=(2, 5), N=(1, 4), A=(2, 4), assumption1=True)
+SHARES = {"printed": 35, "repaired": 40, "below": 25}
+MIN_INSTANCES = 1000
+"""Instances (over the three regions) below which the verdict is not settled."""
+DEFAULT_BUDGET = 10000
 
 
-def one_step_margin(inst):
-    """``min_x (C_t - E[C_{t+1} | F_t, x]) / C_t`` at ``p_t = prior`` (negative: Lemma 2 fails)."""
-    p = inst.prior
-    c = odds(p, inst.true)
-    return min((c - expected_next(inst, p, i)) / c for i in range(inst.N))
-
-
-def worst_cell(inst):
-    p = inst.prior
-    return max(range(inst.N), key=lambda i: expected_next(inst, p, i))
-
-
-@evaluator("one_step_odds")
-def _evaluate(data):
+def evaluate(data):
     """``E[C_1 | F_0, x_1 = cell]`` against ``C_0`` (``p_0`` = the instance's prior)."""
     inst = Instance.from_json(data)
     return expected_next(inst, inst.prior, data["cell"]), odds(inst.prior, inst.true), "<="
 
 
 def witness_of(inst, note):
+    """The ``one_step_odds`` witness of ``inst`` at its worst query cell."""
     inst = inst.as_exact()
     data = {**inst.to_json(), "cell": worst_cell(inst)}
     return make_witness("one_step_odds", f"E[C_1 | F_0, x_1] > C_0 with {note}", data)
 
 
-def _region(rng, region, seconds, seed):
+def _region(rng, region, n, seed, deadline):
     sample = lambda r: random_instance(r, region=region, **SPACES).as_float()  # noqa: E731
     exact_violation = lambda inst: one_step_margin(inst.as_exact()) < 0  # noqa: E731
-    out = search(sample, one_step_margin, seconds, rng, confirm=exact_violation)
+    out = search(sample, one_step_margin, n, rng, confirm=exact_violation, deadline=deadline)
     witness = None
     if out.violated:
         found = shrink(instances(region=region, max_A=4), exact_violation, seed) or out.counterexample
@@ -68,7 +63,7 @@ def _describe(inst):
             f"betahat = {Fraction(inst.beta_hat).limit_denominator()} (1/m = 1/{m})")
 
 
-def check(rng=None, budget=10.0):
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None):
     """Search the three noise regions; see the module docstring.
 
     Returns
@@ -79,9 +74,10 @@ def check(rng=None, budget=10.0):
         region (``betahat > 1/m``) and of ``betahat < beta*``.
     """
     rng = as_generator(rng)
+    budget = check_budget(budget, "lemma2.check")
     regions, witnesses, outs = {}, [], {}
-    for region, share in (("printed", 0.35), ("repaired", 0.4), ("below", 0.25)):
-        out, w = _region(rng, region, share * budget * 0.8, int(rng.integers(2**31)))
+    for region, n in zip(SHARES, split(budget, tuple(SHARES.values()))):
+        out, w = _region(rng, region, n, int(rng.integers(2**31)), deadline)
         outs[region] = out
         above = w is not None and Fraction(w.instance["beta_hat"]) > Fraction(1, len(w.instance["signs"][0][0]))
         regions[region] = {"tried": out.tried, "violations": out.confirmed, "float_candidates": out.candidates,
@@ -99,9 +95,12 @@ def check(rng=None, budget=10.0):
         + ("The repaired region is the printed one cut at betahat <= 1/m, so every violation of (7) as printed has "
            "betahat > 1/m, where epsilon < 0 and update (6) rewards disagreement with the expert."
            if repaired_ok and not printed_ok else ""))
-    return CheckResult(id="lemma2", title="Lemma 2", statement=STATEMENT, repaired=REPAIRED,
-                       verdict=verdict_of(printed_ok, repaired_ok),
-                       instances=sum(r["tried"] for r in regions.values()),
-                       worst_margin=regions["printed"]["worst_margin"],
-                       repaired_margin=regions["repaired"]["worst_margin"], evidence=evidence,
-                       witnesses=tuple(witnesses), details={"regions": regions})
+    tried = sum(r["tried"] for r in regions.values())
+    cut = any(o.cut for o in outs.values())
+    reason = shortfall(tried, MIN_INSTANCES, cut_by_clock=cut)
+    return conclude(id="lemma2", title="Lemma 2", statement=STATEMENT, repaired=REPAIRED, printed_ok=printed_ok,
+                    repaired_ok=repaired_ok, reason=reason, instances=tried,
+                    worst_margin=regions["printed"]["worst_margin"],
+                    repaired_margin=regions["repaired"]["worst_margin"], evidence=evidence,
+                    witnesses=tuple(witnesses), details={"regions": regions}, search_kind="random",
+                    min_instances=MIN_INSTANCES, cut_by_clock=cut)

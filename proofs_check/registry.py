@@ -1,51 +1,100 @@
-"""Every check by id, its share of the time budget, and the order of the report.
+"""Every check by id, its share of the instance budget, and the order of the report.
 
-*Search* checks compute (they take ``rng`` and ``budget``); *derived* checks read the
-results of the search checks they depend on. Running any set of ids runs exactly the
-searches they need, each once, with the budget split by :data:`WEIGHTS` and an
-independent random stream per search id (so a check's numbers do not depend on which
-other checks run).
+*Search* checks compute (they take ``rng``, ``budget`` and an optional ``deadline``);
+*derived* checks read the results of the search checks they depend on. Running any set
+of ids runs exactly the searches they need, each once, with the budget (a number of
+instances) split by :data:`WEIGHTS` and an independent random stream per search id, so
+a check's numbers do not depend on which other checks run, and the same seed and budget
+give the same verdicts on any machine and load.
+
+The weights are the instance counts each search gets at :data:`DEFAULT_BUDGET` (the
+check's own ``DEFAULT_BUDGET``): the searches' instances differ in cost by orders of
+magnitude (an exact DP error curve against one rational comparison), so the weights
+balance their running times, not their counts.
 """
 
+import math
+import numbers
 import time
 import traceback
 from dataclasses import replace
-from functools import partial
 
 import numpy as np
 
+from gbs_theory._validation import fail
+
 from . import (claims, coherence_vs_nowak, corollary1, corollary2, corollary3, eq9, eq11, lemma1, lemma2, situations,
                structure, theorem1, theorem2, theorem3)
+from .search import Deadline, check_budget, split
 
-__all__ = ["SEARCHES", "DERIVED", "IDS", "WEIGHTS", "DEFAULT_BUDGET", "needed", "run_checks"]
+__all__ = ["SEARCHES", "DERIVED", "IDS", "WEIGHTS", "MIN_INSTANCES", "DEFAULT_BUDGET", "needed", "budgets",
+           "run_checks"]
 
-SEARCHES = {"lemma1": lemma1.check, "lemma2": lemma2.check, "theorem1": theorem1.check, "theorem2": theorem2.check,
-            "corollary2": corollary2.check, "corollary3": corollary3.check, "theorem3": theorem3.check,
-            "eq9": eq9.check, "eq11": eq11.check, "coherence_vs_nowak": coherence_vs_nowak.check,
-            "structure": structure.check, "claim7": situations.check}
-WEIGHTS = {"lemma1": 12, "lemma2": 15, "theorem1": 20, "theorem2": 60, "corollary2": 20, "corollary3": 20,
-           "theorem3": 12, "eq9": 5, "eq11": 1, "coherence_vs_nowak": 8, "structure": 12, "claim7": 8}
+_MODULES = {"lemma1": lemma1, "lemma2": lemma2, "theorem1": theorem1, "theorem2": theorem2, "corollary2": corollary2,
+            "corollary3": corollary3, "theorem3": theorem3, "eq9": eq9, "eq11": eq11,
+            "coherence_vs_nowak": coherence_vs_nowak, "structure": structure, "claim7": situations}
+SEARCHES = {sid: module.check for sid, module in _MODULES.items()}
+WEIGHTS = {sid: module.DEFAULT_BUDGET for sid, module in _MODULES.items()}
+MIN_INSTANCES = {sid: module.MIN_INSTANCES for sid, module in _MODULES.items()}
 DERIVED = {"corollary1": (("theorem2",), corollary1.derive),
-           **{cid: (deps, partial(claims.derive, cid)) for cid, deps in claims.DEPENDS.items()}}
+           **{cid: (deps, lambda results, cid=cid: claims.derive(cid, results)) for cid, deps in claims.DEPENDS.items()}}
 IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "corollary2", "corollary3", "theorem3", "eq9", "eq11",
        "coherence_vs_nowak", "structure") + tuple(f"claim{i}" for i in range(1, 13))
-DEFAULT_BUDGET = 200.0
+DEFAULT_BUDGET = sum(WEIGHTS.values())
+
+
+def _ids(ids):
+    if isinstance(ids, str) or not all(isinstance(cid, str) for cid in ids):
+        fail("ids", "run_checks", "be a sequence of check ids (strings)", repr(ids))
+    unknown = [cid for cid in ids if cid not in IDS]
+    if unknown:
+        fail("ids", "run_checks", f"contain only known check ids ({', '.join(IDS)})", repr(unknown[0]))
+    return tuple(ids)
 
 
 def needed(ids):
     """The search checks that ``ids`` need, in :data:`SEARCHES` order."""
     want = set()
-    for cid in ids:
+    for cid in _ids(ids):
         want.update(DERIVED[cid][0] if cid in DERIVED else (cid,))
     return [s for s in SEARCHES if s in want]
+
+
+def budgets(ids, budget):
+    """``{search id: instances}``: ``budget`` split over the searches ``ids`` need, by :data:`WEIGHTS`."""
+    searches = needed(ids)
+    return dict(zip(searches, split(check_budget(budget, "run_checks"), [WEIGHTS[s] for s in searches])))
+
+
+def _max_seconds(x):
+    if x is None:
+        return None
+    if isinstance(x, bool) or not isinstance(x, numbers.Real) or not math.isfinite(x) or x <= 0:
+        fail("max_seconds", "run_checks", "be None or a finite number of seconds > 0", repr(x))
+    return float(x)
 
 
 def _rng(seed, sid):
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(list(SEARCHES).index(sid),)))
 
 
-def run_checks(ids=IDS, budget=DEFAULT_BUDGET, seed=0, on_result=None):
-    """Run ``ids`` within ``budget`` seconds (split by weight among the searches they need).
+def run_checks(ids=IDS, budget=DEFAULT_BUDGET, seed=0, on_result=None, max_seconds=None):
+    """Run ``ids`` on ``budget`` instances in all (split by weight among the searches they need).
+
+    Parameters
+    ----------
+    ids : sequence of str
+        Ids from :data:`IDS`.
+    budget : int
+        Total number of instances (non-negative); below a check's minimum its verdict is
+        ``not settled``.
+    seed : int
+        Non-negative seed; each search gets its own stream from it.
+    on_result : callable, optional
+        Called with each result, in the order of ``ids``.
+    max_seconds : float, optional
+        A wall-clock cap, split among the searches by weight; a search it cuts reads
+        ``not settled`` (the only way the clock can change a verdict).
 
     Returns
     -------
@@ -54,14 +103,25 @@ def run_checks(ids=IDS, budget=DEFAULT_BUDGET, seed=0, on_result=None):
     errors : dict
         ``{id: traceback text}`` for checks that could not run (and derived checks whose
         dependencies could not).
+
+    Raises
+    ------
+    InvalidInputError
+        For an unknown id, a budget that is not a non-negative integer, a negative or
+        non-integer seed, or a ``max_seconds`` that is not a positive finite number.
     """
-    searches = needed(ids)
-    total = sum(WEIGHTS[s] for s in searches)
+    ids = _ids(ids)
+    shares = budgets(ids, budget)
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        fail("seed", "run_checks", "be a non-negative integer", repr(seed))
+    cap = _max_seconds(max_seconds)
+    total = sum(WEIGHTS[s] for s in shares)
     done, errors = {}, {}
-    for sid in searches:
+    for sid, n in shares.items():
         start = time.monotonic()
+        deadline = None if cap is None else Deadline(cap * WEIGHTS[sid] / total)
         try:
-            res = SEARCHES[sid](rng=_rng(seed, sid), budget=budget * WEIGHTS[sid] / total)
+            res = SEARCHES[sid](rng=_rng(seed, sid), budget=n, deadline=deadline)
             done[sid] = replace(res, seconds=time.monotonic() - start)
         except Exception:  # a check that crashes is reported, and the others still run
             errors[sid] = traceback.format_exc()

@@ -1,26 +1,37 @@
 """The outcome of one check: a verdict on a statement, with its evidence and witnesses.
 
 A *statement* is a lemma, theorem, corollary or equation of the paper, or one of the
-claims of ``../shared/theory.md``, Section 4. A check evaluates it on many small
-instances and reports one of three verdicts:
+claims of docs/theory/claims.md. A check evaluates it on a stated number of small
+instances (the budget, never the clock) and reports one of four verdicts:
 
-* ``holds``: no instance broke the statement as printed;
-* ``violated``: some instance breaks it, and no repaired form was confirmed;
-* ``holds after repair``: the printed form is broken, a stated repair held everywhere.
+* ``holds``: no instance broke the statement as printed, on at least the check's minimum
+  number of instances;
+* ``violated``: some instance breaks it (an exactly re-verified witness), and no repaired
+  form was confirmed;
+* ``holds after repair``: the printed form is broken, a stated repair held everywhere;
+* ``not settled``: the evidence is too thin for any of those: the search ended below the
+  check's minimum number of instances, an exhaustive search did not finish, a time cap cut
+  the search, or a claim that needs a witness has none.
 
 For a claim, ``holds`` means the claim is confirmed by the numbers and ``violated``
-that it is refuted.
+that it is refuted. Every field of :meth:`CheckResult.to_dict` is a function of the seed
+and the budget; only :attr:`CheckResult.seconds` depends on the machine.
 """
 
 from dataclasses import asdict, dataclass, field
 from fractions import Fraction
 
-__all__ = ["HOLDS", "VIOLATED", "REPAIRED", "VERDICTS", "Witness", "CheckResult", "verdict_of"]
+from gbs_theory._validation import fail
+
+__all__ = ["HOLDS", "VIOLATED", "REPAIRED", "NOT_SETTLED", "VERDICTS", "SEARCH_KINDS", "Witness", "CheckResult",
+           "verdict_of", "shortfall", "conclude"]
 
 HOLDS = "holds"
 VIOLATED = "violated"
 REPAIRED = "holds after repair"
-VERDICTS = (HOLDS, VIOLATED, REPAIRED)
+NOT_SETTLED = "not settled"
+VERDICTS = (HOLDS, VIOLATED, REPAIRED, NOT_SETTLED)
+SEARCH_KINDS = ("random", "exhaustive", "random and exhaustive", "derived")
 
 
 @dataclass(frozen=True)
@@ -76,13 +87,14 @@ class CheckResult:
     title : str
         ``"Lemma 2"``, ``"Claim 6"``, ...
     statement : str
-        The statement as printed (de-garbled as in ``../shared/theory.md``).
+        The statement as printed (de-garbled as in docs/theory/statements.md).
     repaired : str or None
         The repaired form tested, if any.
     verdict : str
         One of :data:`VERDICTS`.
     instances : int
-        Number of instances (space, prior, noise, query or horizon) evaluated.
+        Number of instances searched (the check's unit of budget: a space, a (space, prior,
+        noise) triple, ...; each check's docstring says which).
     worst_margin : float or None
         Smallest margin of the printed statement over all instances (negative: broken).
     repaired_margin : float or None
@@ -93,8 +105,17 @@ class CheckResult:
         Exactly re-verified instances (counterexamples, or demonstrations for a claim).
     details : dict
         Further figures (JSON-ready).
+    search_kind : str
+        One of :data:`SEARCH_KINDS`: how the instances were chosen (``"derived"``: read from
+        the checks this one depends on).
+    min_instances : int
+        The check's stated minimum evidence: below it the verdict is ``not settled``.
+    not_settled_reason : str or None
+        Why the verdict is ``not settled`` (None otherwise).
+    cut_by_clock : bool
+        Whether an optional time cap stopped the search before its budget was spent.
     seconds : float
-        Wall time of the check.
+        Wall time of the check (not part of :meth:`to_dict`: it depends on the machine).
     """
 
     id: str
@@ -108,21 +129,84 @@ class CheckResult:
     evidence: str
     witnesses: tuple = ()
     details: dict = field(default_factory=dict)
-    seconds: float = 0.0
+    search_kind: str = "random"
+    min_instances: int = 1
+    not_settled_reason: object = None
+    cut_by_clock: bool = False
+    seconds: float = field(default=0.0, compare=False)
 
     def __post_init__(self):
         if self.verdict not in VERDICTS:
-            raise ValueError(f"The 'verdict' parameter of CheckResult must be one of {VERDICTS}; "
-                             f"got {self.verdict!r} instead.")
+            fail("verdict", "CheckResult", f"be one of {VERDICTS}", repr(self.verdict))
+        if self.search_kind not in SEARCH_KINDS:
+            fail("search_kind", "CheckResult", f"be one of {SEARCH_KINDS}", repr(self.search_kind))
+        if (self.verdict == NOT_SETTLED) != (self.not_settled_reason is not None):
+            fail("not_settled_reason", "CheckResult", f"be given exactly when the verdict is {NOT_SETTLED!r}",
+                 f"{self.not_settled_reason!r} with verdict {self.verdict!r}")
+        if self.verdict in (HOLDS, REPAIRED) and self.instances < max(self.min_instances, 1):
+            fail("instances", "CheckResult", f"reach min_instances = {self.min_instances} (and 1) for the verdict "
+                 f"{self.verdict!r}", self.instances)
+
+    @property
+    def witness_ids(self):
+        """``("<id>-0", "<id>-1", ...)``: the witnesses' names (``proofs-check`` saves them under these names)."""
+        return tuple(f"{self.id}-{n}" for n in range(len(self.witnesses)))
 
     def to_dict(self):
+        """Every field but :attr:`seconds`, JSON-ready witnesses, and :attr:`witness_ids`."""
         d = asdict(self)
+        del d["seconds"]
         d["witnesses"] = [w.to_dict() for w in self.witnesses]
+        d["witness_ids"] = list(self.witness_ids)
         return d
 
 
-def verdict_of(printed_ok, repaired_ok=None):
-    """The verdict from whether the printed form and (if tested) the repaired form held."""
+def shortfall(instances, min_instances, *, cut_by_clock=False, unfinished=(), missing_witnesses=(), unsettled=()):
+    """Why a verdict cannot be settled, as one sentence, or None when it can.
+
+    Parameters
+    ----------
+    instances, min_instances : int
+        Instances searched and the check's stated minimum.
+    cut_by_clock : bool
+        Whether a time cap stopped the search.
+    unfinished : iterable of str
+        Exhaustive searches that did not finish.
+    missing_witnesses : iterable of str
+        What needed a witness and has none.
+    unsettled : iterable of str
+        Ids of the checks a derived check reads that are themselves not settled.
+    """
+    reasons = [f"it is derived from {cid}, which is not settled" for cid in unsettled]
+    if cut_by_clock:
+        reasons.append(f"the time cap (--max-seconds) cut the search after {instances} instances")
+    if instances < min_instances:
+        reasons.append(f"{instances} instances searched, below the minimum of {min_instances}")
+    reasons += [f"the exhaustive search of {u} did not finish" for u in unfinished]
+    reasons += [f"no witness of {m} was found" for m in missing_witnesses]
+    if not reasons:
+        return None
+    text = "; ".join(reasons)
+    return text[0].upper() + text[1:] + "."
+
+
+def verdict_of(printed_ok, repaired_ok=None, reason=None):
+    """The verdict from whether the printed form and (if tested) the repaired form held.
+
+    ``reason`` (from :func:`shortfall`) makes it ``not settled`` whatever the rest says.
+    """
+    if reason is not None:
+        return NOT_SETTLED
     if printed_ok:
         return HOLDS
     return REPAIRED if repaired_ok else VIOLATED
+
+
+def conclude(*, printed_ok, repaired_ok=None, reason=None, evidence, **fields):
+    """A :class:`CheckResult` whose verdict is :func:`verdict_of` ``(printed_ok, repaired_ok, reason)``.
+
+    ``reason`` (from :func:`shortfall`, None when settled) is stored as
+    ``not_settled_reason`` and opens the evidence sentence; ``fields`` are the other fields.
+    """
+    return CheckResult(verdict=verdict_of(printed_ok, repaired_ok, reason), not_settled_reason=reason,
+                       evidence=evidence if reason is None else f"Not settled: {reason} {evidence}", **fields)

@@ -1,12 +1,19 @@
-"""Search for counterexamples within a time budget, then shrink them with hypothesis.
+"""Counted searches: a number of instances (never a duration), then shrinking with hypothesis.
 
-A check supplies ``sample(rng)`` (a random instance) and ``margin(instance)`` (a float:
-negative when the statement fails on it, computed fast in floats). :func:`search` keeps
-the worst instance and the count. :func:`shrink` asks :func:`hypothesis.find` for a
-minimal instance whose *exact* margin is negative; the exact predicate is the one that
-decides, so a float rounding can never produce a witness.
+The budget of a check is a number of instances. :class:`Quota` hands them out one at a
+time, so the same seed and budget evaluate the same instances on any machine and load;
+an optional :class:`Deadline` (``--max-seconds``) may stop a quota early, and the quota
+then records that it was *cut*, which makes the check's verdict ``not settled``.
+
+A check supplies ``sample(rng)`` (a random instance, or None when the draw is rejected)
+and ``margin(instance)`` (a float: negative when the statement fails on it, computed fast
+in floats). :func:`search` keeps the worst instance and the count. :func:`shrink` asks
+:func:`hypothesis.find` for a minimal instance whose *exact* margin is negative; the exact
+predicate is the one that decides, so a float rounding can never produce a witness.
 """
 
+import math
+import numbers
 import random
 import time
 from dataclasses import dataclass
@@ -14,20 +21,86 @@ from dataclasses import dataclass
 from hypothesis import HealthCheck, Phase, find, settings
 from hypothesis.errors import NoSuchExample, Unsatisfiable
 
-__all__ = ["SearchOutcome", "search", "shrink", "Clock"]
+from gbs_theory._validation import fail
+
+__all__ = ["Deadline", "Quota", "split", "draws", "SearchOutcome", "search", "shrink", "DRAWS_PER_INSTANCE",
+           "SHRINK_EXAMPLES", "check_budget"]
+
+DRAWS_PER_INSTANCE = 200
+"""Rejected draws allowed per instance of a quota before a search gives up (so it always ends)."""
+SHRINK_EXAMPLES = 300
+"""Examples :func:`shrink` generates (a fixed number: the shrunk witness depends only on the seed)."""
 
 
-class Clock:
-    """A deadline ``seconds`` from now."""
+class Deadline:
+    """An optional wall-clock cap ``seconds`` from now (``None``: never expires)."""
 
-    def __init__(self, seconds):
-        self.end = time.monotonic() + seconds
-
-    def left(self):
-        return self.end - time.monotonic()
+    def __init__(self, seconds=None):
+        self.end = None if seconds is None else time.monotonic() + seconds
 
     def expired(self):
-        return self.left() <= 0
+        return self.end is not None and time.monotonic() >= self.end
+
+
+class Quota:
+    """``n`` instances to evaluate, handed out by :meth:`take`; a :class:`Deadline` may cut it short.
+
+    Attributes
+    ----------
+    n : int
+        Instances granted.
+    used : int
+        Instances taken so far.
+    cut : bool
+        Whether the deadline stopped the quota before ``n`` instances.
+    rejected : int
+        Draws rejected by :func:`draws` (they do not count as instances).
+    """
+
+    def __init__(self, n, deadline=None):
+        self.n, self.deadline, self.used, self.cut, self.rejected = int(n), deadline, 0, False, 0
+
+    def take(self):
+        """Count one more instance and return True, or return False when the quota is spent or cut."""
+        if self.used >= self.n:
+            return False
+        if self.deadline is not None and self.deadline.expired():
+            self.cut = True
+            return False
+        self.used += 1
+        return True
+
+
+def split(n, shares):
+    """``n`` as integers proportional to ``shares`` that add up to ``n`` (largest remainders, ties to the first).
+
+    >>> split(10, (1, 2))
+    [3, 7]
+    """
+    total = sum(shares)
+    exact = [n * s / total for s in shares]
+    parts = [math.floor(x) for x in exact]
+    order = sorted(range(len(shares)), key=lambda k: (parts[k] - exact[k], k))
+    for k in order[:n - sum(parts)]:
+        parts[k] += 1
+    return parts
+
+
+def draws(sample, rng, quota):
+    """Yield accepted ``sample(rng)`` draws (None is a rejection) until ``quota`` is spent.
+
+    Gives up after :data:`DRAWS_PER_INSTANCE` rejections per granted instance, so that a
+    sampler that rarely succeeds cannot loop forever (the quota then ends short, and the
+    check's minimum evidence decides what that means).
+    """
+    while quota.used < quota.n and quota.rejected < DRAWS_PER_INSTANCE * max(quota.n, 1):
+        item = sample(rng)
+        if item is None:
+            quota.rejected += 1
+            continue
+        if not quota.take():
+            return
+        yield item
 
 
 @dataclass(frozen=True)
@@ -49,6 +122,8 @@ class SearchOutcome:
         are checked; without ``confirm`` every candidate counts).
     counterexample : object or None
         The first confirmed counterexample.
+    cut : bool
+        Whether a deadline stopped the search early.
     """
 
     tried: int
@@ -58,6 +133,7 @@ class SearchOutcome:
     confirmed: int
     counterexample: object
     max_confirm: int = 20
+    cut: bool = False
 
     @property
     def violated(self):
@@ -70,20 +146,16 @@ class SearchOutcome:
                 f"exactly in rationals, worst margin {self.worst_margin:.3g}")
 
 
-def search(sample, margin, seconds, rng, *, confirm=None, tol=1e-9, max_confirm=20, min_tries=1):
-    """Evaluate random instances until ``seconds`` run out (at least ``min_tries``).
+def search(sample, margin, n, rng, *, confirm=None, tol=1e-9, max_confirm=20, deadline=None):
+    """Evaluate ``n`` random instances (fewer if ``deadline`` expires, or if ``margin`` rejects too many).
 
-    ``margin(inst)`` is a fast float margin; ``confirm(inst) -> bool`` decides exactly
-    whether a candidate (float margin below ``-tol``) is a counterexample.
+    ``margin(inst)`` is a fast float margin (None rejects the instance); ``confirm(inst) ->
+    bool`` decides exactly whether a candidate (float margin below ``-tol``) is a
+    counterexample.
     """
-    clock = Clock(seconds)
-    tried, candidates, confirmed, worst_margin, worst, first = 0, 0, 0, float("inf"), None, None
-    while tried < min_tries or not clock.expired():
-        inst = sample(rng)
-        m = margin(inst)
-        if m is None:
-            continue
-        tried += 1
+    quota = Quota(n, deadline)
+    candidates, confirmed, worst_margin, worst, first = 0, 0, float("inf"), None, None
+    for inst, m in draws(lambda r: _scored(sample(r), margin), rng, quota):
         if m < worst_margin:
             worst_margin, worst = m, inst
         if m < -tol:
@@ -91,17 +163,35 @@ def search(sample, margin, seconds, rng, *, confirm=None, tol=1e-9, max_confirm=
             if confirm is None or (candidates <= max_confirm and confirm(inst)):
                 confirmed += 1
                 first = inst if first is None else first
-    return SearchOutcome(tried, worst_margin, worst, candidates, confirmed, first, max_confirm)
+    return SearchOutcome(quota.used, worst_margin, worst, candidates, confirmed, first, max_confirm, quota.cut)
 
 
-def shrink(strategy, is_counterexample, seed, *, max_examples=300):
+def _scored(inst, margin):
+    m = margin(inst)
+    return None if m is None else (inst, m)
+
+
+def shrink(strategy, is_counterexample, seed, *, max_examples=SHRINK_EXAMPLES):
     """A minimal example of ``strategy`` satisfying ``is_counterexample``, or None if none is found.
 
-    ``is_counterexample`` must decide exactly (rational arithmetic).
+    ``is_counterexample`` must decide exactly (rational arithmetic). The search is seeded
+    by ``seed`` and generates exactly ``max_examples`` examples with no deadline and no
+    example database, from hypothesis's default profile (not whatever profile a test suite
+    loaded), so the result depends only on ``seed``.
     """
-    config = settings(max_examples=max_examples, database=None, deadline=None, derandomize=False,
-                      phases=(Phase.generate, Phase.shrink), suppress_health_check=list(HealthCheck))
+    config = settings(settings.get_profile("default"), max_examples=max_examples, database=None, deadline=None,
+                      derandomize=False, phases=(Phase.generate, Phase.shrink),
+                      suppress_health_check=list(HealthCheck))
     try:
         return find(strategy, is_counterexample, settings=config, random=random.Random(seed))
     except (NoSuchExample, Unsatisfiable):
         return None
+
+
+def check_budget(budget, owner, name="budget"):
+    """``budget`` as a non-negative int (a number of instances); bool, float, nan, inf and negatives are refused."""
+    if isinstance(budget, bool) or not isinstance(budget, numbers.Integral):
+        fail(name, owner, "be a non-negative integer (a number of instances)", repr(budget))
+    if budget < 0:
+        fail(name, owner, "be a non-negative integer (a number of instances)", repr(budget))
+    return int(budget)

@@ -11,22 +11,30 @@ probability 1/2 each, the proof bounds ``E[eta | F_t, x in {i, j}]`` by
 where ``a*_i`` is h*'s optimal action at ``[x]_i``. Each constant is compared exactly with
 ``E[eta]`` (eqs. 16-17, answers enumerated) on random Assumption-1 instances, and the
 step of Situation 3 is tested for every hypothesis.
+
+Unit of budget: one random instance (with all its qualifying pairs). At least
+:data:`MIN_INSTANCES` are needed for a verdict, and the claim that the step fails for
+m >= 3 needs a witness.
 """
 
 from gbs_theory._rng import as_generator
 
-from .eq9 import expected_eta
-from .exact import Instance, epsilon_closed_form, neighbour_counts, predicted_sets, scores
+from .exact import Instance, epsilon_closed_form, expected_eta_exact, neighbour_counts, predicted_sets, scores
 from .instances import noise_values, random_betas, random_prior, random_signs
-from .result import CheckResult, verdict_of
-from .search import Clock
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws
+from .witness import make_witness
 
-__all__ = ["check", "situation", "STATEMENT"]
+__all__ = ["check", "situation", "evaluate_bound", "evaluate_step", "STATEMENT", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
 STATEMENT = ("Appendix A.4, Situations 1-3 of a 1-neighbour pair query: E[eta | F_t, x in {[x]_i, [x]_j}] <= 1 - eps/4, "
              "1 - eps/2 and 1 - (eps/2)(1 - p_t(h*)) respectively; in Situation 3, h([x]_i, a*_i) = -h([x]_j, a*_j) "
              "for every h != h*.")
+
+
+MIN_INSTANCES = 500
+"""Instances below which the verdict is not settled."""
+DEFAULT_BUDGET = 4000
 
 
 def situation(inst, p, i, j):
@@ -43,7 +51,7 @@ def bound(inst, p, s):
 
 
 def pair_eta(inst, p, i, j):
-    return (expected_eta(inst, p, i) + expected_eta(inst, p, j)) / 2
+    return (expected_eta_exact(inst, p, i) + expected_eta_exact(inst, p, j)) / 2
 
 
 def step_breakers(inst, i, j):
@@ -53,15 +61,13 @@ def step_breakers(inst, i, j):
     return [k for k in range(inst.K) if k != inst.true and inst.signs[k][i][ai] != -inst.signs[k][j][aj]]
 
 
-@evaluator("situation_bound")
-def _evaluate_bound(data):
+def evaluate_bound(data):
     inst = Instance.from_json(data)
     i, j = data["pair"]
     return pair_eta(inst, inst.prior, i, j), bound(inst, inst.prior, situation(inst, inst.prior, i, j)), "<="
 
 
-@evaluator("situation3_step")
-def _evaluate_step(data):
+def evaluate_step(data):
     """``h(i, a*_i) + h(j, a*_j)`` for the named hypothesis; the proof says 0."""
     inst = Instance.from_json(data)
     i, j = data["pair"]
@@ -70,23 +76,22 @@ def _evaluate_step(data):
     return h[i][star[i].index(1)] + h[j][star[j].index(1)], 0, "=="
 
 
-def check(rng=None, budget=6.0):
-    """All qualifying pairs of random instances and beliefs; constants and the Situation 3 step."""
+def _instance(rng):
+    signs = random_signs(rng, K=(2, 5), N=(2, 4), A=(2, 4), assumption1=True)
+    m, true = len(signs[0][0]), int(rng.integers(len(signs)))
+    return Instance(signs, random_prior(rng, len(signs), "tied"), true, *noise_values(*random_betas(rng, "strict", m), m))
+
+
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None):
+    """All qualifying pairs of ``budget`` random instances; constants and the Situation 3 step."""
     rng = as_generator(rng)
-    clock = Clock(budget)
+    quota = Quota(check_budget(budget, "situations.check"), deadline)
     cases = {1: 0, 2: 0, 3: 0}
     worst = {1: float("inf"), 2: float("inf"), 3: float("inf")}
     violations, steps, step_fail = [], {}, {}
     step_w = None
-    tried = 0
-    # The claim is existential for m >= 3 (the step fails there): a small budget must not
-    # read as a refutation, so the search goes on until one failure is seen (capped).
-    while tried < 20 or not clock.expired() or (not any(step_fail.get(m, 0) for m in (3, 4)) and tried < _MAX_TRIES):
-        signs = random_signs(rng, K=(2, 5), N=(2, 4), A=(2, 4), assumption1=True)
-        m, true = len(signs[0][0]), int(rng.integers(len(signs)))
-        inst = Instance(signs, random_prior(rng, len(signs), "tied"), true,
-                        *noise_values(*random_betas(rng, "strict", m), m))
-        tried += 1
+    for inst in draws(_instance, rng, quota):
+        m, signs = inst.A, inst.signs
         sets = predicted_sets(scores(inst, inst.prior))
         d = neighbour_counts(signs)
         for i in range(inst.N):
@@ -109,7 +114,12 @@ def check(rng=None, budget=6.0):
                             step_w = make_witness("situation3_step", f"Situation 3 with m = {m}: a hypothesis other "
                                                   "than h* has h(i, a*_i) = h(j, a*_j) = -1",
                                                   {**data, "hypothesis": breakers[0]})
-    ok = not violations and step_fail.get(2, 0) == 0 and any(step_fail.get(m, 0) for m in (3, 4))
+    tried = quota.used
+    refuted = bool(violations) or step_fail.get(2, 0) > 0
+    # the claim is existential for m >= 3 (the step fails there): without a witness it is open, not refuted
+    found = any(step_fail.get(m, 0) for m in (3, 4))
+    reason = shortfall(tried, MIN_INSTANCES, cut_by_clock=quota.cut,
+                       missing_witnesses=() if found or refuted else ("the step failing with m >= 3",))
     evidence = (f"{tried} random instances (Assumption 1, m = 2..4, beta* < betahat < 1/m, tied priors), every "
                 f"1-neighbour pair with different A*: cases per situation {cases}; worst exact margin of the bound per "
                 f"situation { {k: round(v, 6) for k, v in worst.items()} }; bound violations {len(violations)}. "
@@ -117,13 +127,11 @@ def check(rng=None, budget=6.0):
                 f"{ {m: f'{step_fail.get(m, 0)}/{n}' for m, n in sorted(steps.items())} }: only the sum <= 0 is "
                 "needed, and it holds, since h != h* plays the same action on both cells.")
     witnesses = tuple(violations[:1]) + ((step_w,) if step_w else ())
-    return CheckResult(id="claim7", title="Claim 7 (Appendix A.4, Situations 1-3)", statement=STATEMENT,
-                       repaired=None, verdict=verdict_of(ok), instances=sum(cases.values()),
-                       worst_margin=min(worst.values()), repaired_margin=None, evidence=evidence, witnesses=witnesses,
-                       details={"cases": cases, "worst": worst, "step_failures": step_fail, "step_cases": steps})
-
-
-_MAX_TRIES = 20_000
+    return conclude(id="claim7", title="Claim 7 (Appendix A.4, Situations 1-3)", statement=STATEMENT,
+                    repaired=None, printed_ok=not refuted, reason=reason, instances=tried,
+                    worst_margin=min(worst.values()), repaired_margin=None, evidence=evidence, witnesses=witnesses,
+                    details={"cases": cases, "worst": worst, "step_failures": step_fail, "step_cases": steps},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=quota.cut)
 
 
 def _size(w):

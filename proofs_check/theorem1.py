@@ -15,6 +15,10 @@ Claim 4 is measured here too: with an exact noise model (``betahat = beta*``),
 ``E[C_{t+1} | F_t, x] = C_t`` exactly (a martingale, epsilon = 0); and the proof's last
 step needs ``sup E[C_t / C_{t-1} | F_{t-1}] < 1`` uniformly, whereas along beliefs
 approaching a vertex the one-step ratio of Algorithm 1 tends to 1 even with epsilon > 0.
+
+Unit of budget: one random instance, split as :data:`SHARES` between the consistency
+search, the martingale measurement and the search near a vertex. At least
+:data:`MIN_INSTANCES` are needed for a verdict.
 """
 
 import math
@@ -22,20 +26,25 @@ from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
+from .curves import error_curve
 from .exact import Instance, epsilon_closed_form, expected_next, neighborliness, odds, one_step_ratio, query_options
 from .instances import noise_values, random_betas, random_instance, random_signs
-from .result import CheckResult, verdict_of
-from .search import Clock
-from .theorem2 import error_curve
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws, split
+from .witness import make_witness
 
-__all__ = ["check", "STATEMENT", "REPAIRED", "frozen_witness", "drift"]
+__all__ = ["check", "STATEMENT", "REPAIRED", "frozen_witness", "above_witness", "drift", "evaluate_error",
+           "evaluate_ratio", "SHARES", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
 STATEMENT = ("Theorem 1: if betahat and gammahat satisfy (7) in update (6), Algorithm 1 is consistent: "
              "lim_t P[h_t != h*] = 0.")
 REPAIRED = ("Theorem 1 with beta* <= betahat < 1/m (strict, so that the update is informative), under Assumption 1 "
             "(evidence up to a finite horizon: the exact error decreases on every instance).")
 HORIZON = 20
+SHARES = {"consistency": 3, "martingale": 1, "near vertex": 1}
+MIN_INSTANCES = 100
+"""Instances (over the three searches) below which the verdict is not settled."""
+DEFAULT_BUDGET = 600
 
 
 def drift(inst):
@@ -43,8 +52,7 @@ def drift(inst):
     return (float(inst.gamma_star) - float(inst.beta_star)) * math.log(float(inst.beta_hat) / float(inst.gamma_hat))
 
 
-@evaluator("error_at_t")
-def _evaluate_error(data):
+def evaluate_error(data):
     """Exact ``P[h_t != h*]`` of Algorithm 1 at ``t`` against its value at ``t0``; the theorem says it tends to 0."""
     inst = Instance.from_json(data)
     P = error_curve(inst, "alg1_printed", None, data["t"])
@@ -81,30 +89,26 @@ def _trend(P, floor=1e-9):
     return "flat" if max(P) - min(P) < floor else "rising"
 
 
-def _consistency_search(rng, seconds):
+def _consistency_search(rng, quota):
     """Random instances of the informative region, classified by the trend of their exact error."""
-    clock = Clock(seconds)
     trends = {"down": 0, "flat": 0, "rising": 0}
     worst = None
-    while sum(trends.values()) < 2 or not clock.expired():
-        tried = sum(trends.values())
-        inst = random_instance(rng, region=("informative", "exact")[tried % 2], K=(2, 3), N=(1, 3), A=(2, 3))
-        P = error_curve(inst.as_float(), "alg1_printed", None, HORIZON, clock=clock)
-        if len(P) <= HORIZON:
-            break
+    sample = lambda r: random_instance(r, region=("informative", "exact")[quota.used % 2], K=(2, 3), N=(1, 3),  # noqa: E731
+                                       A=(2, 3))
+    for inst in draws(sample, rng, quota):
+        P = error_curve(inst.as_float(), "alg1_printed", None, HORIZON)
         if _trend(P) != "down":  # slow instances get a second, three times longer look
-            P = error_curve(inst.as_float(), "alg1_printed", None, 3 * HORIZON, clock=clock)
+            P = error_curve(inst.as_float(), "alg1_printed", None, 3 * HORIZON)
         trends[_trend(P)] += 1
         if worst is None or P[-1] > worst[1]:
             worst = (inst, P[-1])
     return trends, worst
 
 
-def _martingale(rng, n):
-    """Exact noise: ``max |E[C_{t+1} | F_t, x] - C_t|`` over n random instances and all cells (0 if a martingale)."""
+def _martingale(rng, quota):
+    """Exact noise: ``max |E[C_{t+1} | F_t, x] - C_t|`` over random instances and all cells (0 if a martingale)."""
     dev = Fraction(0)
-    for _ in range(n):
-        inst = random_instance(rng, region="exact", K=(2, 5), N=(1, 4), A=(2, 4))
+    for inst in draws(lambda r: random_instance(r, region="exact", K=(2, 5), N=(1, 4), A=(2, 4)), rng, quota):
         c = odds(inst.prior, inst.true)
         dev = max([dev] + [abs(expected_next(inst, inst.prior, i) - c) for i in range(inst.N)])
     return dev
@@ -116,49 +120,58 @@ def _relative_gap(inst, p):
     return (1 - ratio) / epsilon_closed_form(inst.beta_star, inst.beta_hat, inst.gamma_hat)
 
 
-@evaluator("ratio_near_vertex")
-def _evaluate_ratio(data):
+def evaluate_ratio(data):
     """``(1 - E[C_1 | F_0]/C_0) / epsilon`` at the belief, against ``s`` (the mass off the vertex)."""
     inst = Instance.from_json(data)
     return _relative_gap(inst, inst.prior), Fraction(data["s"]), "<="
 
 
-def _uniform_gap(rng, seconds):
+def _near_vertex(rng):
+    signs = random_signs(rng, K=(3, 4), N=(2, 4), A=(2, 3), assumption1=True)
+    if neighborliness(signs) < 2:
+        return None
+    m = len(signs[0][0])
+    return Instance(signs, (), int(rng.integers(len(signs))), *noise_values(*random_betas(rng, "strict", m), m))
+
+
+def _uniform_gap(rng, quota):
     """Beliefs ``(1 - s) e_w + s u`` near a wrong vertex: the smallest ``(1 - ratio)/epsilon`` found."""
-    clock = Clock(seconds)
-    best, tried = None, 0
-    while tried < 5 or not clock.expired():
-        signs = random_signs(rng, K=(3, 4), N=(2, 4), A=(2, 3), assumption1=True)
-        if neighborliness(signs) < 2:
-            continue
-        m = len(signs[0][0])
-        inst = Instance(signs, (), int(rng.integers(len(signs))), *noise_values(*random_betas(rng, "strict", m), m))
-        tried += 1
-        w = (inst.true + 1 + int(rng.integers(len(signs) - 1))) % len(signs)
+    best = None
+    for inst in draws(_near_vertex, rng, quota):
+        K = inst.K
+        w = (inst.true + 1 + int(rng.integers(K - 1))) % K
         s = Fraction(1, 10**4)
-        u = [Fraction(int(v)) for v in rng.integers(1, 5, size=len(signs))]
-        p = tuple((1 - s) * (k == w) + s * u[k] / sum(u) for k in range(len(signs)))
+        u = [Fraction(int(v)) for v in rng.integers(1, 5, size=K)]
+        p = tuple((1 - s) * (k == w) + s * u[k] / sum(u) for k in range(K))
         b = inst.with_prior(p)
         gap = _relative_gap(b, p)
         if best is None or gap < best[0]:
             best = (gap, b, s)
+    if best is None:
+        return quota.used, None, None
     gap, b, s = best
     w = make_witness("ratio_near_vertex", "Near a wrong vertex (mass s elsewhere), Algorithm 1's one-step ratio "
                      "E[C_1 | F_0]/C_0 is within s epsilon of 1: no uniform bound below 1 (Theorem 1's last step)",
                      {**b.to_json(), "s": str(s)})
-    return tried, gap, w
+    return quota.used, gap, w
 
 
-def check(rng=None, budget=20.0):
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None):
     """Exact error curves in the three regions of (7); claim 4's martingale and uniform-bound measurements."""
     rng = as_generator(rng)
+    quotas = {k: Quota(n, deadline) for k, n in zip(SHARES, split(check_budget(budget, "theorem1.check"),
+                                                                   tuple(SHARES.values())))}
     witnesses = [frozen_witness(), above_witness()]
-    trends, worst = _consistency_search(rng, 0.6 * budget)
+    trends, worst = _consistency_search(rng, quotas["consistency"])
     tried = sum(trends.values())
-    mart = _martingale(rng, 200)
-    gap_tried, gap, gap_witness = _uniform_gap(rng, 0.2 * budget)
+    mart = _martingale(rng, quotas["martingale"])
+    gap_tried, gap, gap_witness = _uniform_gap(rng, quotas["near vertex"])
     printed_ok = all(w.holds for w in witnesses)
     repaired_ok = trends["flat"] == 0
+    cut = any(q.cut for q in quotas.values())
+    searched = sum(q.used for q in quotas.values())
+    reason = shortfall(searched, MIN_INSTANCES, cut_by_clock=cut,
+                       missing_witnesses=() if gap_witness else ("a belief near a wrong vertex",))
     evidence = (
         f"Exact DP over answer sequences, Algorithm 1 as printed. Within (7): betahat = 1/m freezes the posterior "
         f"(witness: P[h_t != h*] = {witnesses[0].lhs} at every t), and betahat > 1/m makes the error rise "
@@ -166,14 +179,19 @@ def check(rng=None, budget=20.0):
         f"at t = 15, tending to 1). With beta* <= betahat < 1/m (half of them exact, betahat = beta*): "
         f"of {tried} instances, the exact error was below its peak by t = {HORIZON} (or {3 * HORIZON} for slow ones) "
         f"on {trends['down']}, flat (a learner that never learns) on {trends['flat']}, and still rising from near 0 "
-        f"at t = {3 * HORIZON} (slow noise, undecided) on {trends['rising']}; largest final error {worst[1]:.3g}. Claim 4: with betahat = beta*, max |E[C_(t+1) | F_t, x] - C_t| = {mart} over 200 random "
-        f"instances and all cells (exact: a martingale, epsilon = lambda = 0); at a belief with mass 1e-4 off a wrong "
-        f"vertex, 1 - E[C_1 | F_0]/C_0 = {float(gap):.3g} epsilon ({gap_tried} spaces that are not 1-neighborly, "
+        f"at t = {3 * HORIZON} (slow noise, undecided) on {trends['rising']}; largest final error "
+        f"{'-' if worst is None else f'{worst[1]:.3g}'}. Claim 4: with betahat = beta*, max |E[C_(t+1) | F_t, x] - "
+        f"C_t| = {mart} over {quotas['martingale'].used} random instances and all cells (exact: a martingale, "
+        f"epsilon = lambda = 0); at a belief with mass 1e-4 off a wrong vertex, 1 - E[C_1 | F_0]/C_0 = "
+        f"{'-' if gap is None else f'{float(gap):.3g}'} epsilon ({gap_tried} spaces that are not 1-neighborly, "
         f"epsilon > 0), so the one-step ratio has no uniform bound below 1 and the proof's last step is a gap.")
-    return CheckResult(id="theorem1", title="Theorem 1", statement=STATEMENT, repaired=REPAIRED,
-                       verdict=verdict_of(printed_ok, repaired_ok), instances=tried + 2,
-                       worst_margin=-float(Fraction(witnesses[1].lhs)), repaired_margin=-float(worst[1]),
-                       evidence=evidence, witnesses=tuple(witnesses) + (gap_witness,),
-                       details={"informative_tried": tried, "trends": trends, "worst_final_error": worst[1],
-                                "martingale_max_deviation": str(mart), "uniform_gap": float(gap),
-                                "uniform_gap_spaces": gap_tried})
+    return conclude(id="theorem1", title="Theorem 1", statement=STATEMENT, repaired=REPAIRED, printed_ok=printed_ok,
+                    repaired_ok=repaired_ok, reason=reason, instances=searched,
+                    worst_margin=-float(Fraction(witnesses[1].lhs)),
+                    repaired_margin=None if worst is None else -float(worst[1]), evidence=evidence,
+                    witnesses=tuple(witnesses) + ((gap_witness,) if gap_witness else ()),
+                    details={"informative_tried": tried, "trends": trends,
+                             "worst_final_error": None if worst is None else worst[1],
+                             "martingale_max_deviation": str(mart), "martingale_instances": quotas["martingale"].used,
+                             "uniform_gap": None if gap is None else float(gap), "uniform_gap_spaces": gap_tried},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=cut)

@@ -13,6 +13,10 @@ the algorithm's open choices are made uniformly at random), for the pair test as
 with ``lambda = eps min((1 - c*)/2, 1/4)``. The per-step inequality of the proof,
 ``E[C_{t+1} | F_t] <= (1 - lambda) C_t`` for every choice the algorithm can make, is
 searched separately over beliefs. Each violation is recomputed in rationals.
+
+Unit of budget: one random instance meeting the conditions, split as :data:`SHARES`
+between the per-step search (the instance and :data:`BELIEFS_PER_SPACE` beliefs on its
+space) and the error curves. At least :data:`MIN_INSTANCES` are needed for a verdict.
 """
 
 import math
@@ -21,66 +25,31 @@ from fractions import Fraction
 from gbs_theory._rng import as_generator
 
 from . import library
-from .exact import Instance, coherence_exact, epsilon_closed_form, error_probability, neighborliness, \
-    one_step_ratio, query_options, run_distribution
+from .curves import bound_gaps, bounds_at, error_curve, horizon, rate
+from .exact import Instance, coherence_exact, neighborliness, one_step_ratio, query_options
 from .instances import noise_values, random_prior, random_signs, to_noise, to_space
-from .result import CheckResult, verdict_of
-from .search import Clock
-from .witness import evaluator, make_witness
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws, split
+from .witness import make_witness
 
-__all__ = ["check", "rate", "error_curve", "bounds_at", "bound_gaps", "per_step_margin", "sample_theorem2_instance",
-           "STATEMENT", "REPAIRED", "RULES"]
+__all__ = ["check", "per_step_margin", "sample_theorem2_instance", "chain_empirics", "evaluate_bound",
+           "evaluate_sample_size", "evaluate_step", "STATEMENT", "REPAIRED", "RULES", "SHARES", "MIN_INSTANCES",
+           "DEFAULT_BUDGET"]
 
 STATEMENT = ("Theorem 2 / (8): if (X, H) is 1-neighborly and betahat > alpha in update (6), Algorithm 1 has "
              "P[h_t != h*] <= |H| (1 - lambda)^t with lambda = eps min((1 - c*)/2, 1/4), eps = min_x eps(x) of eq. (9).")
 REPAIRED = ("P[h_t != h*] <= C_0 (1 - lambda)^t with C_0 = (1 - p_0(h*))/p_0(h*), for Algorithm 1 with the pair test "
             "W > c* (claim 6), under Assumption 1, 1-neighborly, c* < 1 and alpha < betahat < 1/m.")
 RULES = ("alg1_printed", "alg1_repaired")
-MAX_HORIZON = 40
 PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
 BELIEFS_PER_SPACE = 30
 MAX_BROKEN = 6  # beliefs breaking the per-step rate whose exact error curve is then computed
-
-
-def rate(inst, c_star, statement="theorem2"):
-    """``(eps, lambda)`` exactly: Theorem 2's ``eps min((1 - c*)/2, 1/4)`` or Corollaries 2-3's ``eps (1 - c*)/2``."""
-    eps = epsilon_closed_form(inst.beta_star, inst.beta_hat, inst.gamma_hat)
-    half_gap = (1 - c_star) / 2
-    return eps, eps * (min(half_gap, Fraction(1, 4)) if statement == "theorem2" else half_gap)
-
-
-def bounds_at(inst, lam, t):
-    """``(|H| (1 - lambda)^t, C_0 (1 - lambda)^t)``."""
-    decay = (1 - lam) ** t
-    p0 = inst.prior[inst.true]
-    return inst.K * decay, (1 - p0) / p0 * decay
-
-
-def bound_gaps(inst, lam, P, proved, tol):
-    """``bound(t) - P[t]`` for ``t = 0 .. len(P) - 1`` (the C_0 form when ``proved``), and the
-    first ``t`` where it is below ``-tol`` (``None`` when the bound holds throughout)."""
-    gaps = [bounds_at(inst, lam, t)[proved] - P[t] for t in range(len(P))]
-    return gaps, next((t for t, g in enumerate(gaps) if g < -tol), None)
-
-
-def horizon(inst, lam):
-    """Steps needed for the larger bound to fall below 1/4 (capped at :data:`MAX_HORIZON`)."""
-    p0 = float(inst.prior[inst.true])
-    big = max(inst.K, (1 - p0) / p0)
-    return min(MAX_HORIZON, math.ceil(math.log(4 * big) / -math.log1p(-float(lam))) + 1)
-
-
-def error_curve(inst, rule, c_star, T, *, c_hat=None, event=None, track=None, clock=None):
-    """``[P[event at t] for t = 0..T]`` (default event: ``h_t != h*``), exact DP.
-
-    With a ``clock``, the curve stops early (shorter) when it expires.
-    """
-    out = []
-    for dist in run_distribution(inst, rule, T, c_star=c_star, c_hat=c_hat, track=track):
-        out.append(error_probability(inst, dist, event))
-        if clock is not None and clock.expired():
-            break
-    return out
+SHARES = {"per-step": 1, "curves": 2}
+MIN_INSTANCES = 60
+"""Instances meeting the conditions (per-step and curves together) below which the verdict is not settled."""
+DEFAULT_BUDGET = 150
+LIBRARY_INSTANCES = 50  # instances on which the library's bounds are compared
+LIBRARY_QUERIES = 400   # draws of the library's GBS compared with Algorithm 1's admissible queries
 
 
 def per_step_margin(inst, rule, c_star, lam):
@@ -111,8 +80,7 @@ def _data(inst, rule, c_star, t, form):
     return {**inst.to_json(), "rule": rule, "c_star": str(c_star), "t": t, "form": form}
 
 
-@evaluator("error_bound")
-def _evaluate_bound(data):
+def evaluate_bound(data):
     """Exact ``P[h_t != h*]`` of the rule after ``t`` steps against the bound (``form`` printed or proved)."""
     inst = Instance.from_json(data)
     c_star = Fraction(data["c_star"])
@@ -122,15 +90,13 @@ def _evaluate_bound(data):
     return P, printed if data["form"] == "printed" else proved, "<="
 
 
-@evaluator("sample_size")
-def _evaluate_sample_size(data):
+def evaluate_sample_size(data):
     """Corollary 1: exact ``P[h_t != h*]`` at the prescribed ``t``, against ``delta``."""
     inst = Instance.from_json(data)
     return error_curve(inst, data["rule"], Fraction(data["c_star"]), data["t"])[-1], Fraction(data["delta"]), "<"
 
 
-@evaluator("per_step")
-def _evaluate_step(data):
+def evaluate_step(data):
     """Worst ``E[C_1 | F_0] / C_0`` over the rule's options, against ``1 - lambda``."""
     inst = Instance.from_json(data)
     c_star = Fraction(data["c_star"])
@@ -167,11 +133,11 @@ def _size(inst):
     return inst.K * inst.N * inst.A
 
 
-def _curves(inst, c_star, lam, worst, cor1, rules, clock, kind=None):
+def _curves(inst, c_star, lam, worst, cor1, rules, kind=None):
     f = inst.as_float()
     kind = kind or ("uniform prior" if len(set(inst.prior)) == 1 else "non-uniform prior")
     for rule in rules:
-        P = error_curve(f, rule, float(c_star), horizon(inst, lam), clock=clock)
+        P = error_curve(f, rule, float(c_star), horizon(inst, lam))
         T = len(P) - 1
         for form in ("printed", "proved"):
             gaps, bad = bound_gaps(f, float(lam), P, form == "proved", worst.tol)
@@ -191,7 +157,7 @@ def _corollary1(inst, c_star, lam, P, T, rule, kind, cor1):
                          cost=(t, _size(inst)))
 
 
-def chain_empirics(n_states=4, horizon_=40, beta_star=Fraction(1, 10), beta_hat=Fraction(1, 5), clock=None):
+def chain_empirics(n_states=4, horizon_=40, beta_star=Fraction(1, 10), beta_hat=Fraction(1, 5)):
     """Exact error of Algorithm 1 on the chain world against both bounds (the empirical side of Theorem 2).
 
     The chain world (:func:`gbs_theory.domains.chain.chain_world`, uniform prior, middle
@@ -213,7 +179,7 @@ def chain_empirics(n_states=4, horizon_=40, beta_star=Fraction(1, 10), beta_hat=
            "beta_hat": str(beta_hat)}
     f = inst.as_float()
     for rule in RULES:
-        P = error_curve(f, rule, float(c_star), horizon_, clock=clock)
+        P = error_curve(f, rule, float(c_star), horizon_)
         printed = [float(bounds_at(f, float(lam), t)[0]) for t in range(len(P))]
         proved = [float(bounds_at(f, float(lam), t)[1]) for t in range(len(P))]
         first = next((t for t, b in enumerate(printed) if b < 1), None)
@@ -248,36 +214,33 @@ def _library_bound_deviation(bounds, inst, c_star):
                + [abs(float(e[1]) - b.proved[t]) for t, e in enumerate(exact)])
 
 
-def check(rng=None, budget=60.0, step_share=0.35):
-    """Exact error curves and per-step ratios on random instances meeting Theorem 2's conditions.
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None):
+    """Exact error curves and per-step ratios on ``budget`` random instances meeting Theorem 2's conditions.
 
     ``details`` holds, per (rule, bound form, prior), the instances tried and worst margins
     (``"curves"``), the same for the per-step inequality (``"per_step"``) and for Corollary 1
-    (``"corollary1"``), and the verified witnesses by key; :mod:`proofs_check.corollary1` and
-    the claims 5 and 6 read them.
+    (``"corollary1"``), and the verified witnesses by key; Corollary 1 and the claims 5
+    and 6 are derived from them (:mod:`proofs_check.corollary1`, :mod:`proofs_check.claims`).
     """
     rng = as_generator(rng)
+    quotas = {k: Quota(n, deadline) for k, n in zip(SHARES, split(check_budget(budget, "theorem2.check"),
+                                                                   tuple(SHARES.values())))}
     bounds = library.module("bounds")
-    clock = Clock(budget)
+    strategies = library.module("strategies")
     curves, step, cor1 = _Worst(), _Worst(), _Worst()
-    tried = rejected = beliefs = 0
+    beliefs = 0
     lib_dev, lib_queries, lib_mismatch = 0.0, 0, 0
     broken = []
-    strategies = library.module("strategies")
-    chain = chain_empirics(clock=Clock(0.15 * budget))
-    step_clock = Clock(step_share * budget)
-    while tried < 3 or not clock.expired():
-        kind = PRIOR_KINDS[tried % len(PRIOR_KINDS)]
-        sampled = sample_theorem2_instance(rng, kind)
-        if sampled is None:
-            rejected += 1
-            continue
-        inst, c_star = sampled
-        tried += 1
-        _, lam = rate(inst, c_star)
-        if bounds is not None and tried <= 50:
-            lib_dev = max(lib_dev, _library_bound_deviation(bounds, inst, c_star))
-        if not step_clock.expired():
+    chain = chain_empirics()
+    for what, quota in quotas.items():
+        sample = lambda r: sample_theorem2_instance(r, PRIOR_KINDS[quota.used % len(PRIOR_KINDS)])  # noqa: E731
+        for inst, c_star in draws(sample, rng, quota):
+            _, lam = rate(inst, c_star)
+            if bounds is not None and quotas["per-step"].used + quotas["curves"].used <= LIBRARY_INSTANCES:
+                lib_dev = max(lib_dev, _library_bound_deviation(bounds, inst, c_star))
+            if what == "curves":
+                _curves(inst, c_star, lam, curves, cor1, RULES)
+                continue
             for p in [inst.prior] + [random_prior(rng, inst.K, "tied") for _ in range(BELIEFS_PER_SPACE)]:
                 beliefs += 1
                 b = inst.with_prior(p)
@@ -286,14 +249,15 @@ def check(rng=None, budget=60.0, step_share=0.35):
                     step.add((rule, "per-step"), margin, (b, c_star), cost=_size(b))
                     if rule == "alg1_printed" and margin < -step.tol and len(broken) < MAX_BROKEN:
                         broken.append((b, c_star, lam))
-                    if strategies is not None and lib_queries < 400:
+                    if strategies is not None and lib_queries < LIBRARY_QUERIES:
                         lib_queries += 4
                         lib_mismatch += _library_query_mismatch(b, c_star, rule)
-        else:
-            _curves(inst, c_star, lam, curves, cor1, RULES, clock)
+    tried = sum(q.used for q in quotas.values())
+    rejected = sum(q.rejected for q in quotas.values())
+    cut = any(q.cut for q in quotas.values())
     # (8) itself from the beliefs where the per-step rate fails (claim 6): those beliefs as priors
     for b, c_star, lam in broken:
-        _curves(b, c_star, lam, curves, cor1, RULES, None, kind="prior where the per-step rate fails")
+        _curves(b, c_star, lam, curves, cor1, RULES, kind="prior where the per-step rate fails")
     witnesses = _witnesses(curves, step, cor1)
     table = curves.table()
     printed_ok = not any(w.startswith("bound|alg1_printed|printed") for w in witnesses)
@@ -302,17 +266,20 @@ def check(rng=None, budget=60.0, step_share=0.35):
                 + (f" The library's GBS(version=1) chose a cell outside Algorithm 1's admissible queries (exact ties) "
                    f"in {lib_mismatch} of {lib_queries} draws." if strategies is not None
                    else " " + library.missing_note("strategies")))
-    return CheckResult(id="theorem2", title="Theorem 2 (rate (8))", statement=STATEMENT, repaired=REPAIRED,
-                       verdict=verdict_of(printed_ok, repaired_ok), instances=tried,
-                       worst_margin=min((v["worst_margin"] for k, v in table.items() if "printed bound" in k),
-                                        default=None),
-                       repaired_margin=min((v["worst_margin"] for k, v in table.items()
-                                            if k.startswith("alg1_repaired|proved")), default=None),
-                       evidence=evidence, witnesses=tuple(witnesses.values()),
-                       details={"curves": table, "per_step": step.table(), "beliefs": beliefs, "chain": chain, "corollary1": cor1.table(),
-                                "witness_keys": list(witnesses), "library_max_deviation": lib_dev,
-                                "library_query_mismatches": lib_mismatch, "library_queries": lib_queries,
-                                "library_checked": bounds is not None})
+    reason = shortfall(tried, MIN_INSTANCES, cut_by_clock=cut)
+    return conclude(id="theorem2", title="Theorem 2 (rate (8))", statement=STATEMENT, repaired=REPAIRED,
+                    printed_ok=printed_ok, repaired_ok=repaired_ok, reason=reason, instances=tried,
+                    worst_margin=min((v["worst_margin"] for k, v in table.items() if "printed bound" in k),
+                                     default=None),
+                    repaired_margin=min((v["worst_margin"] for k, v in table.items()
+                                         if k.startswith("alg1_repaired|proved")), default=None),
+                    evidence=evidence, witnesses=tuple(witnesses.values()),
+                    details={"curves": table, "per_step": step.table(), "beliefs": beliefs,
+                             "curve_instances": quotas["curves"].used, "per_step_instances": quotas["per-step"].used,
+                             "chain": chain, "corollary1": cor1.table(), "witness_keys": list(witnesses),
+                             "library_max_deviation": lib_dev, "library_query_mismatches": lib_mismatch,
+                             "library_queries": lib_queries, "library_checked": bounds is not None},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=cut)
 
 
 def _witnesses(curves, step, cor1):

@@ -12,31 +12,33 @@ the limit. Claim 8's two other points are measured: ``C_t = (eps - p_t(h*))/p_t(
 the proof (``eps = 1 - chat``) is negative as soon as ``p_t(h*) > 1 - chat``, and Lemma
 2's inequality fails for update (10) with several optimal actions (a hypothesis whose
 optimal set contains h*'s gains in expectation).
+
+Unit of budget: one random instance, split as :data:`SHARES` between the early-stop
+search and the Lemma 2 search for update (10). At least :data:`MIN_INSTANCES` are needed
+for a verdict, and the statement is refuted only by a witness.
 """
 
 from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
-from .exact import Instance, belief_of, run_distribution, scores, weighted_prediction
-from .instances import instances, noise_values, random_betas, random_prior, random_signs
-from .lemma2 import one_step_margin, witness_of
-from .result import CheckResult, verdict_of
-from .search import Clock, search, shrink
-from .witness import evaluator, make_witness
+from .exact import Instance, belief_of, one_step_margin, run_distribution, scores, weighted_prediction, \
+    worst_cell, wrong_in_predicted
+from .instances import C_HATS, instances, noise_values, random_betas, random_prior, random_signs
+from .result import conclude, shortfall
+from .search import Quota, check_budget, draws, search, shrink, split
+from .witness import make_witness
 
-__all__ = ["check", "wrong_in_predicted", "stopped_wrong", "STATEMENT", "C_HATS"]
+__all__ = ["check", "stopped_wrong", "evaluate_stop", "evaluate_odds", "STATEMENT", "SHARES", "MIN_INSTANCES",
+           "DEFAULT_BUDGET"]
 
 STATEMENT = ("Theorem 3: if betahat, gammahat satisfy (7) (in update (10), used by Algorithm 3), then for any a in "
              "A_chat(p, [x]_i), lim_t P[h*([x]_i, a) != 1] = 0.")
-C_HATS = (Fraction(0), Fraction(1, 5), Fraction(1, 2), Fraction(4, 5))
 TAU = 6
-
-
-def wrong_in_predicted(inst, p, i, c_hat):
-    """``E(i)``: some action with ``f(p, i, a) > chat`` is not optimal for h* at cell i."""
-    f = scores(inst, p)[i]
-    return any(v > c_hat and inst.signs[inst.true][i][a] < 0 for a, v in enumerate(f))
+SHARES = {"early stop": 1, "lemma 2": 3}
+MIN_INSTANCES = 400
+"""Instances (over both searches) below which the verdict is not settled."""
+DEFAULT_BUDGET = 3000
 
 
 def stopped_wrong(inst, c_hat, tau, cell):
@@ -46,15 +48,13 @@ def stopped_wrong(inst, c_hat, tau, cell):
                if stopped and wrong_in_predicted(inst, belief_of(inst, key), cell, c_hat))
 
 
-@evaluator("early_stop")
-def _evaluate_stop(data):
+def evaluate_stop(data):
     """Exact ``P[stopped by tau with a wrong action in A_chat at cell]`` against 0 (the limit the theorem claims)."""
     inst = Instance.from_json(data)
     return stopped_wrong(inst, Fraction(data["c_hat"]), data["tau"], data["cell"]), 0, "<="
 
 
-@evaluator("theorem3_odds")
-def _evaluate_odds(data):
+def evaluate_odds(data):
     """The proof's ``C_0 = (1 - chat - p_0(h*))/p_0(h*)`` against 0 (Markov's inequality needs it >= 0)."""
     inst = Instance.from_json(data)
     p = inst.prior[inst.true]
@@ -68,17 +68,18 @@ def _sample(rng, assumption1):
                     *noise_values(*random_betas(rng, "strict", 2), m, "aggregated"), model="aggregated")
 
 
-def _early_stop_search(rng, seconds):
+def _startable(rng, quota):
+    """An instance and a ``chat`` under which Algorithm 3 makes at least one query (None otherwise)."""
+    inst = _sample(rng, bool(quota.used % 2))
+    c_hat = C_HATS[int(rng.integers(len(C_HATS)))]
+    return None if min(weighted_prediction(scores(inst, inst.prior))) >= c_hat else (inst, c_hat)
+
+
+def _early_stop_search(rng, quota):
     """Random instances (with and without Assumption 1) with a positive early-wrong-stop probability."""
-    clock = Clock(seconds)
-    tried, found, best = 0, 0, None
-    while tried < 2 or not clock.expired():
-        inst = _sample(rng, bool(tried % 2))
-        c_hat = C_HATS[int(rng.integers(len(C_HATS)))]
-        if min(weighted_prediction(scores(inst, inst.prior))) >= c_hat:
-            continue  # would stop before its first query
+    found, best = 0, None
+    for inst, c_hat in draws(lambda r: _startable(r, quota), rng, quota):
         f = inst.as_float()
-        tried += 1
         for cell in range(inst.N):
             low = stopped_wrong(f, float(c_hat), TAU, cell)
             if low > 1e-9:
@@ -87,13 +88,15 @@ def _early_stop_search(rng, seconds):
                 if best is None or size < best[0]:
                     best = (size, inst, c_hat, cell)
                 break
-    return tried, found, best
+    return quota.used, found, best
 
 
-def check(rng=None, budget=10.0):
+def check(rng=None, budget=DEFAULT_BUDGET, deadline=None):
     """Early wrong stops of Algorithm 3, the sign of the proof's C_t, and Lemma 2 for update (10)."""
     rng = as_generator(rng)
-    tried, found, best = _early_stop_search(rng, 0.5 * budget)
+    n_stop, n_lemma = split(check_budget(budget, "theorem3.check"), tuple(SHARES.values()))
+    stop_quota = Quota(n_stop, deadline)
+    tried, found, best = _early_stop_search(rng, stop_quota)
     witnesses = []
     if best is not None:
         _, inst, c_hat, cell = best
@@ -108,19 +111,23 @@ def check(rng=None, budget=10.0):
                                   {**odds_inst.to_json(), "c_hat": "1/2"}))
     sample = lambda r: _sample(r, False).as_float()  # noqa: E731
     exact_violation = lambda inst: one_step_margin(inst.as_exact()) < 0  # noqa: E731
-    lemma = search(sample, one_step_margin, 0.3 * budget, rng, confirm=exact_violation)
+    lemma = search(sample, one_step_margin, n_lemma, rng, confirm=exact_violation, deadline=deadline)
     if lemma.violated:
-        shrunk = shrink(instances(region="strict", model="aggregated", assumption1=False, max_K=3, max_N=2),
-                        exact_violation, int(rng.integers(2**31))) or lemma.counterexample
-        witnesses.append(witness_of(shrunk, "update (10), several optimal actions, beta* < betahat < 1/2"))
-    verdict = verdict_of(all(w.holds for w in witnesses))
+        shrunk = (shrink(instances(region="strict", model="aggregated", assumption1=False, max_K=3, max_N=2),
+                         exact_violation, int(rng.integers(2**31))) or lemma.counterexample).as_exact()
+        witnesses.append(make_witness("one_step_odds", "E[C_1 | F_0, x_1] > C_0 with update (10), several optimal "
+                                      "actions, beta* < betahat < 1/2", {**shrunk.to_json(), "cell": worst_cell(shrunk)}))
+    cut = stop_quota.cut or lemma.cut
+    reason = shortfall(tried + lemma.tried, MIN_INSTANCES, cut_by_clock=cut)
     evidence = (f"Exact DP of Algorithm 3 (update (10), aggregated expert, beta* < betahat < 1/2, chat in "
                 f"{', '.join(map(str, C_HATS))}, priors that do not stop at t = 0): {found}/{tried} random instances stop by t = {TAU} with a non-optimal "
                 f"action in A_chat with positive probability; a stopped run is frozen, so that probability is a lower "
                 f"bound for every later t and the limit is not 0. The proof's C_t can be negative (witness). Lemma 2 "
                 f"for update (10) with several optimal actions: " + lemma.summary() + ".")
-    return CheckResult(id="theorem3", title="Theorem 3", statement=STATEMENT, repaired=None, verdict=verdict,
-                       instances=tried + lemma.tried, worst_margin=float(best[0][2]) if best else None,
-                       repaired_margin=None, evidence=evidence, witnesses=tuple(witnesses),
-                       details={"early_stop_tried": tried, "early_stop_found": found,
-                                "lemma2_update10_violations": lemma.confirmed, "lemma2_update10_tried": lemma.tried})
+    return conclude(id="theorem3", title="Theorem 3", statement=STATEMENT, repaired=None,
+                    printed_ok=all(w.holds for w in witnesses), reason=reason, instances=tried + lemma.tried,
+                    worst_margin=float(best[0][2]) if best else None, repaired_margin=None, evidence=evidence,
+                    witnesses=tuple(witnesses),
+                    details={"early_stop_tried": tried, "early_stop_found": found,
+                             "lemma2_update10_violations": lemma.confirmed, "lemma2_update10_tried": lemma.tried},
+                    search_kind="random", min_instances=MIN_INSTANCES, cut_by_clock=cut)

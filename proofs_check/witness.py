@@ -1,10 +1,10 @@
-"""Witnesses: build them exactly, save them as JSON, replay them.
+"""Witnesses: build them exactly, save them as JSON, load them back validated, replay them.
 
-Each kind of witness has one *evaluator*, registered with :func:`evaluator`, that takes
-the JSON instance data and returns ``(lhs, rhs, relation)`` computed in
+Each kind of witness has one *evaluator* (the table :data:`proofs_check.evaluators.EVALUATORS`)
+that takes the JSON instance data and returns ``(lhs, rhs, relation)`` computed in
 :class:`fractions.Fraction`. :func:`make_witness` is the only way a check creates a
 witness, so every reported witness has been recomputed exactly; :func:`replay`
-recomputes a saved one.
+recomputes a saved one, and :func:`differences` says which of its values disagree.
 """
 
 import json
@@ -13,28 +13,43 @@ from fractions import Fraction
 from pathlib import Path
 
 from gbs_theory._validation import fail
+from gbs_theory.errors import InvalidInputError
 
 from .result import Witness
 
-__all__ = ["evaluator", "make_witness", "save_witness", "load_witness", "replay", "RELATIONS"]
+__all__ = ["kinds", "make_witness", "save_witness", "load_witness", "witness_from_dict", "replay", "differences",
+           "RELATIONS"]
 
 RELATIONS = {"<=": operator.le, "<": operator.lt, "==": operator.eq, ">=": operator.ge, ">": operator.gt,
              "!=": operator.ne}
-_EVALUATORS = {}
+FIELDS = ("kind", "description", "instance", "lhs", "rhs", "relation", "holds")
 
 
-def evaluator(kind):
-    """Register ``fn(instance_dict) -> (lhs, rhs, relation)`` as the evaluator of ``kind``."""
-    def register(fn):
-        _EVALUATORS[kind] = fn
-        return fn
-    return register
+def _evaluators():
+    # imported on first use: the checks that define the evaluators themselves import this module
+    from .evaluators import EVALUATORS
+
+    return EVALUATORS
+
+
+def kinds():
+    """Every kind of witness, sorted."""
+    return sorted(_evaluators())
 
 
 def _evaluate(kind, instance):
-    if kind not in _EVALUATORS:
-        fail("kind", "proofs_check.witness", f"be one of {sorted(_EVALUATORS)}", repr(kind))
-    lhs, rhs, relation = _EVALUATORS[kind](instance)
+    table = _evaluators()
+    if kind not in table:
+        fail("kind", "proofs_check.witness", f"be one of {sorted(table)}", repr(kind))
+    if not isinstance(instance, dict):
+        fail("instance", f"a witness of kind {kind!r}", "be a JSON object", type(instance).__name__)
+    try:
+        lhs, rhs, relation = table[kind](instance)
+    except InvalidInputError:
+        raise
+    except (KeyError, TypeError, ValueError, IndexError, ZeroDivisionError, AttributeError) as e:
+        fail("instance", f"a witness of kind {kind!r}", "hold the fields its evaluator reads, with valid values",
+             f"{type(e).__name__}: {e}")
     return Fraction(lhs), Fraction(rhs), relation
 
 
@@ -51,13 +66,72 @@ def save_witness(witness, path):
     return Path(path)
 
 
+def witness_from_dict(d, owner="witness"):
+    """A :class:`Witness` from its JSON object, every field checked (structure only; :func:`replay` checks values)."""
+    if not isinstance(d, dict):
+        fail("witness", owner, "be a JSON object with the fields " + ", ".join(FIELDS), type(d).__name__)
+    missing = [k for k in FIELDS if k not in d]
+    if missing:
+        fail(missing[0], owner, "be present (a witness has the fields " + ", ".join(FIELDS) + ")", "nothing")
+    for name, types, rule in (("kind", str, "be a string"), ("description", str, "be a string"),
+                              ("instance", dict, "be a JSON object"), ("holds", bool, "be true or false")):
+        if not isinstance(d[name], types):
+            fail(name, owner, rule, repr(d[name]))
+    for name in ("lhs", "rhs"):
+        if not _is_fraction(d[name]):
+            fail(name, owner, "be a fraction string such as '3/7'", repr(d[name]))
+    if d["relation"] not in RELATIONS:
+        fail("relation", owner, f"be one of {tuple(RELATIONS)}", repr(d["relation"]))
+    return Witness.from_dict(d)
+
+
+def _is_fraction(x):
+    try:
+        return isinstance(x, str) and Fraction(x) is not None
+    except (ValueError, ZeroDivisionError):
+        return False
+
+
 def load_witness(path):
-    return Witness.from_dict(json.loads(Path(path).read_text()))
+    """Read a witness saved by :func:`save_witness`.
+
+    Raises
+    ------
+    InvalidInputError
+        If the file is missing, unreadable, not JSON, or not a witness.
+    """
+    path = Path(path)
+    owner = f"the witness file {str(path)!r}"
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        fail("path", "load_witness", "name an existing file", repr(str(path)))
+    except IsADirectoryError:
+        fail("path", "load_witness", "name a file, not a directory", repr(str(path)))
+    except UnicodeDecodeError:
+        fail("path", "load_witness", "name a UTF-8 JSON file", f"binary data in {str(path)!r}")
+    except OSError as e:
+        fail("path", "load_witness", "name a readable file", f"{str(path)!r} ({e.strerror})")
+    if not text.strip():
+        fail("path", "load_witness", "name a witness JSON file", f"the empty file {str(path)!r}")
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        fail("path", "load_witness", "name a witness JSON file", f"invalid JSON in {str(path)!r} ({e.msg} at line "
+             f"{e.lineno} column {e.colno})")
+    return witness_from_dict(data, owner)
 
 
 def replay(witness):
-    """Recompute a witness; return ``(fresh, agrees)`` where ``agrees`` says both sides match."""
-    from . import registry  # noqa: F401  (imports every check, which registers the evaluators)
-
+    """Recompute a witness; return ``(fresh, agrees)`` where ``agrees`` says both sides and the outcome match."""
     fresh = make_witness(witness.kind, witness.description, witness.instance)
-    return fresh, (fresh.lhs, fresh.rhs, fresh.holds) == (witness.lhs, witness.rhs, witness.holds)
+    return fresh, not differences(witness, fresh)
+
+
+def differences(saved, fresh):
+    """The fields among ``lhs``, ``rhs``, ``relation`` and ``holds`` where ``saved`` and ``fresh`` disagree.
+
+    ``lhs`` and ``rhs`` are compared as fractions (``"2/4"`` equals ``"1/2"``).
+    """
+    out = [k for k in ("lhs", "rhs") if Fraction(getattr(saved, k)) != Fraction(getattr(fresh, k))]
+    return out + [k for k in ("relation", "holds") if getattr(saved, k) != getattr(fresh, k)]

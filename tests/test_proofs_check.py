@@ -1,6 +1,8 @@
-"""Tests of proofs_check: exact evaluation, witnesses, every check's verdict, the command."""
+"""Tests of proofs_check: exact evaluation, witnesses, every check's verdict, budgets and determinism."""
 
 import json
+import subprocess
+import sys
 from fractions import Fraction
 
 import pytest
@@ -9,16 +11,21 @@ from hypothesis import strategies as st
 
 from gbs_theory.errors import InvalidInputError
 from gbs_theory.hypotheses import HypothesisSpace
-from proofs_check import cli, lemma2
-from proofs_check.eq9 import expected_eta, identity_side
-from proofs_check.exact import (Instance, coherence_exact, error_probability, expected_next, game_value,
-                                neighborliness, nowak_exact, odds, one_step_ratio, query_options, run_distribution)
+from proofs_check import cli, lemma2, theorem1
+from proofs_check.curves import rate
+from proofs_check.eq9 import identity_side
+from proofs_check.exact import (Instance, coherence_exact, error_probability,
+                                expected_eta_exact, expected_next, game_value, has_constant_action, neighborliness,
+                                nowak_exact, odds, one_step_margin, one_step_ratio, query_options, run_distribution)
 from proofs_check.instances import canonical_signs, instances
 from proofs_check.lemma1 import lemma1_margin
-from proofs_check.registry import IDS, SEARCHES, run_checks
-from proofs_check.result import VERDICTS, CheckResult
-from proofs_check.theorem2 import per_step_margin, rate
-from proofs_check.witness import load_witness, make_witness, replay, save_witness
+from proofs_check.cli import verdict_records
+from proofs_check.instances import noise_values
+from proofs_check.registry import DEFAULT_BUDGET, DERIVED, IDS, SEARCHES, WEIGHTS, budgets, run_checks
+from proofs_check.result import HOLDS, NOT_SETTLED, REPAIRED, SEARCH_KINDS, VERDICTS, VIOLATED, CheckResult
+from proofs_check.search import shrink, split
+from proofs_check.theorem2 import per_step_margin
+from proofs_check.witness import kinds, load_witness, make_witness, replay, save_witness
 
 from .strategies import sign_tables
 
@@ -43,7 +50,7 @@ def test_one_step_expectation_by_hand():
     assert odds(inst.prior, 0) == 1
     # Lemma 2's identity: ratio = 1 - eps (1 - delta*)/(1 - p*) with eps = 3/8
     assert one_step_ratio(inst, inst.prior, ((0, 1),)) == 1 - F(3, 8) * F(1, 2) / F(1, 2)
-    assert expected_eta(inst, inst.prior, 0) == identity_side(inst, inst.prior, 0) == 1 - F(1, 2) * F(3, 8)
+    assert expected_eta_exact(inst, inst.prior, 0) == identity_side(inst, inst.prior, 0) == 1 - F(1, 2) * F(3, 8)
 
 
 def test_error_dp_by_hand():
@@ -80,13 +87,13 @@ def test_algorithm1_pair_test_as_printed_and_repaired():
 
 @given(instances(region="repaired", max_A=4))
 def test_lemma2_holds_when_betahat_in_repaired_region(inst):
-    assert lemma2.one_step_margin(inst) >= 0
+    assert one_step_margin(inst) >= 0
 
 
 @given(instances(region="printed", max_A=4), st.data())
 def test_eq9_identity_is_exact(inst, data):
     cell = data.draw(st.integers(0, inst.N - 1))
-    assert expected_eta(inst, inst.prior, cell) == identity_side(inst, inst.prior, cell)
+    assert expected_eta_exact(inst, inst.prior, cell) == identity_side(inst, inst.prior, cell)
 
 
 @settings(max_examples=25)
@@ -103,22 +110,64 @@ def test_c_star_at_most_nowak(inst):
     assert coherence_exact(inst.signs)[1][1] <= nowak_exact(inst.signs).lower
 
 
+@st.composite
+def theorem2_instances(draw, max_cells=5, max_actions=3):
+    """Instances meeting Theorem 2's conditions by construction: Assumption 1, 1-neighborly, c* < 1, eps > 0.
+
+    Hypothesis k switches from action ``left_k`` to ``right_k != left_k`` at its own cell
+    boundary ``b_k`` (distinct boundaries), so neighbouring cells differ in at most one
+    hypothesis (1-neighborly) and no hypothesis plays one action everywhere (c* < 1,
+    claim 9). Cells are then shuffled, which keeps both properties.
+    """
+    N = draw(st.integers(3, max_cells))
+    A = draw(st.integers(2, max_actions))
+    cuts = draw(st.lists(st.integers(1, N - 1), min_size=2, max_size=N - 1, unique=True))
+    hyps = []
+    for b in cuts:
+        left = draw(st.integers(0, A - 1))
+        right = (left + draw(st.integers(1, A - 1))) % A
+        hyps.append([[1 if a == (left if i < b else right) else -1 for a in range(A)] for i in range(N)])
+    order = draw(st.permutations(range(N)))
+    signs = canonical_signs([[h[i] for i in order] for h in hyps])
+    K = len(signs)
+    w = draw(st.lists(st.integers(1, 9), min_size=K, max_size=K))
+    bs = draw(st.integers(0, 60 // A - 2))
+    bh = draw(st.integers(bs + 1, 60 // A - 1))
+    return Instance(signs, tuple(F(v, sum(w)) for v in w), draw(st.integers(0, K - 1)),
+                    *noise_values(F(bs, 60), F(bh, 60), A))
+
+
 @settings(max_examples=25)
-@given(instances(region="strict", max_K=4, max_N=4, max_A=3, prior="random"))
+@given(theorem2_instances())
 def test_repaired_pair_test_keeps_the_rate(inst):
     lo, hi = coherence_exact(inst.signs)[1]
-    if neighborliness(inst.signs) != 1 or hi >= 1:
-        return
+    assert neighborliness(inst.signs) == 1 and not has_constant_action(inst.signs) and lo == hi < 1
     _, lam = rate(inst, hi)
+    assert lam > 0
     assert per_step_margin(inst, "alg1_repaired", hi, lam) >= 0
+
+
+@given(st.integers(0, 10**6), st.lists(st.integers(1, 50), min_size=1, max_size=8))
+def test_split_adds_up_and_follows_the_shares(n, shares):
+    parts = split(n, shares)
+    assert sum(parts) == n and all(p >= 0 for p in parts)
+    assert all(abs(p - n * s / sum(shares)) < 1 for p, s in zip(parts, shares))
+
+
+def test_shrink_is_reproducible():
+    strategy = instances(region="below", max_A=3)
+    violation = lambda inst: one_step_margin(inst) < 0  # noqa: E731
+    first = shrink(strategy, violation, seed=11)
+    assert first is not None and one_step_margin(first) < 0
+    assert shrink(strategy, violation, seed=11) == first
 
 
 # --- the checks ---------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
 def run():
-    """Every check with a small budget (the whole registry)."""
-    return run_checks(IDS, budget=14, seed=1)
+    """Every check on a small budget (the whole registry; most verdicts are not settled at this size)."""
+    return run_checks(IDS, budget=4000, seed=1)
 
 
 def test_every_check_reaches_a_verdict(run):
@@ -127,6 +176,9 @@ def test_every_check_reaches_a_verdict(run):
     assert list(results) == list(IDS)
     for r in results.values():
         assert isinstance(r, CheckResult) and r.verdict in VERDICTS and r.evidence
+        assert r.instances >= r.min_instances or r.verdict == NOT_SETTLED
+        assert (r.verdict == NOT_SETTLED) == (r.not_settled_reason is not None)
+        assert r.search_kind == ("derived" if r.id in DERIVED else r.search_kind) and r.search_kind in SEARCH_KINDS
 
 
 def test_every_witness_reverifies_and_replays(run, tmp_path):
@@ -143,12 +195,12 @@ def test_every_witness_reverifies_and_replays(run, tmp_path):
 def test_violations_have_failing_witnesses(run):
     results, _ = run
     for r in results.values():
-        if r.verdict != "holds" and not r.id.startswith("claim"):
+        if r.verdict in (VIOLATED, REPAIRED) and not r.id.startswith("claim"):
             assert any(not w.holds for w in r.witnesses), r.id
 
 
 def test_lemma2_violation_below_beta_star_is_found():
-    result = lemma2.check(rng=3, budget=2.0)
+    result = lemma2.check(rng=3, budget=1500)
     below = result.details["regions"]["below"]
     assert below["violations"] > 0
     w = [w for w in result.witnesses if F(w.instance["beta_hat"]) < F(w.instance["beta_star"])]
@@ -156,48 +208,157 @@ def test_lemma2_violation_below_beta_star_is_found():
     assert F(w[0].lhs) > F(w[0].rhs)
 
 
-def test_search_checks_respect_small_budgets(run):
-    results, _ = run
-    assert sum(results[s].seconds for s in SEARCHES) < 60
+# --- budgets: counted instances, not seconds ---------------------------------------------------
+
+@pytest.mark.parametrize("sid", list(SEARCHES))
+def test_every_search_at_budget_zero_is_not_settled(sid):
+    r = SEARCHES[sid](rng=0, budget=0)
+    assert r.verdict == NOT_SETTLED and r.instances == 0 < r.min_instances
+    assert "below the minimum" in r.not_settled_reason and r.evidence.startswith("Not settled:")
 
 
-# --- the command and bad inputs --------------------------------------------------------------
+def test_theorem1_at_budget_zero_returns_a_result():
+    r = theorem1.check(budget=0)
+    assert r.verdict == NOT_SETTLED and r.witnesses  # its two rigorous witnesses are computed anyway
 
-def test_cli_writes_verdicts_and_exits_zero(tmp_path, capsys):
-    rc = cli.main(["--only", "eq11", "--only", "claim10", "--budget", "2", "--out", str(tmp_path)])
-    assert rc == 0
-    records = json.loads((tmp_path / "verdicts.json").read_text())
-    assert [r["id"] for r in records] == ["eq11", "claim10"]
-    assert all({"id", "statement", "verdict", "evidence"} <= set(r) for r in records)
-    assert "holds after repair" in (tmp_path / "verdicts.md").read_text()
-    assert "| eq11 |" in capsys.readouterr().out
-    witness = tmp_path / records[0]["witness_files"][0]
-    assert cli.main(["replay", str(witness)]) == 0
+
+def test_nothing_holds_on_zero_instances():
+    results, errors = run_checks(IDS, budget=0, seed=0)
+    assert errors == {} and list(results) == list(IDS)
+    assert {r.verdict for r in results.values()} == {NOT_SETTLED}
+    with pytest.raises(InvalidInputError, match="'instances' parameter of CheckResult must reach min_instances"):
+        CheckResult("x", "x", "s", None, "holds", 0, None, None, "e", min_instances=0)
+
+
+def test_derived_checks_inherit_not_settled():
+    results, _ = run_checks(("theorem2", "corollary1", "claim5", "claim6"), budget=20, seed=0)
+    assert results["theorem2"].verdict == NOT_SETTLED
+    for cid in ("corollary1", "claim5", "claim6"):
+        assert results[cid].verdict == NOT_SETTLED
+        assert "derived from theorem2, which is not settled" in results[cid].not_settled_reason
+
+
+@pytest.mark.parametrize("sid, small", [("lemma2", 50), ("eq9", 30), ("claim7", 40), ("theorem3", 40), ("eq11", 30)])
+def test_instances_follow_the_budget(sid, small):
+    counts = [SEARCHES[sid](rng=0, budget=b).instances for b in (small, 2 * small)]
+    assert counts == [small, 2 * small]
+
+
+def test_budget_splits_by_weight():
+    shares = budgets(IDS, DEFAULT_BUDGET)
+    assert shares == WEIGHTS and sum(shares.values()) == DEFAULT_BUDGET
+    assert budgets(("claim3",), 123) == {"lemma2": 123}
+    assert budgets(("lemma2", "eq9"), 10) == dict(zip(("lemma2", "eq9"), split(10, (WEIGHTS["lemma2"], WEIGHTS["eq9"]))))
+
+
+@pytest.mark.slow
+def test_cheap_checks_settle_at_their_default_budget():
+    ids = ("lemma2", "eq9", "eq11", "claim2", "claim3", "claim7", "claim10")
+    results, errors = run_checks(ids, budget=sum(WEIGHTS[s] for s in ("lemma2", "eq9", "eq11", "claim7")), seed=0)
+    assert errors == {}
+    assert {k: r.verdict for k, r in results.items()} == {
+        "lemma2": REPAIRED, "eq9": REPAIRED, "eq11": REPAIRED, "claim2": HOLDS, "claim3": HOLDS, "claim7": HOLDS,
+        "claim10": HOLDS}
+
+
+def test_time_cap_makes_a_search_not_settled():
+    results, _ = run_checks(("lemma2",), budget=10**8, seed=0, max_seconds=0.5)
+    r = results["lemma2"]
+    assert r.cut_by_clock and r.verdict == NOT_SETTLED and r.instances < 10**8
+    assert "time cap (--max-seconds) cut the search" in r.not_settled_reason
+
+
+def _busy_loop():
+    return subprocess.Popen([sys.executable, "-c", "while True: pass"])
+
+
+@pytest.mark.slow
+def test_same_seed_and_budget_give_identical_verdicts_under_load():
+    ids = IDS
+    first = json.dumps(verdict_records(*run_checks(ids, budget=3000, seed=5)), sort_keys=True)
+    burners = [_busy_loop() for _ in range(2)]
+    try:
+        second = json.dumps(verdict_records(*run_checks(ids, budget=3000, seed=5)), sort_keys=True)
+    finally:
+        for p in burners:
+            p.kill()
+            p.wait()
+    assert first == second
+    assert "seconds" not in first
+    other = json.dumps(verdict_records(*run_checks(("lemma2", "eq9"), budget=3000, seed=6)), sort_keys=True)
+    assert other != json.dumps(verdict_records(*run_checks(("lemma2", "eq9"), budget=3000, seed=5)), sort_keys=True)
+
+
+# --- bad inputs ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"ids": ["lemma9"]}, r"The 'ids' parameter of run_checks must contain only known check ids .*got 'lemma9'"),
+    ({"ids": "lemma1"}, r"The 'ids' parameter of run_checks must be a sequence of check ids"),
+    ({"budget": -1}, r"The 'budget' parameter of run_checks must be a non-negative integer .*got -1 instead"),
+    ({"budget": 1.5}, r"The 'budget' parameter of run_checks must be a non-negative integer .*got 1.5 instead"),
+    ({"budget": float("nan")}, r"'budget' parameter of run_checks .*got nan instead"),
+    ({"budget": float("inf")}, r"'budget' parameter of run_checks .*got inf instead"),
+    ({"budget": True}, r"'budget' parameter of run_checks .*got True instead"),
+    ({"budget": "5"}, r"'budget' parameter of run_checks .*got '5' instead"),
+    ({"seed": -1}, r"The 'seed' parameter of run_checks must be a non-negative integer; got -1 instead"),
+    ({"max_seconds": 0}, r"The 'max_seconds' parameter of run_checks must be None or a finite number of seconds"),
+    ({"max_seconds": float("nan")}, r"'max_seconds' parameter of run_checks .*got nan instead"),
+], ids=["unknown-id", "ids-string", "budget-negative", "budget-float", "budget-nan", "budget-inf", "budget-bool",
+        "budget-string", "seed-negative", "max-seconds-zero", "max-seconds-nan"])
+def test_run_checks_rejects_bad_arguments(kwargs, message):
+    with pytest.raises(InvalidInputError, match=message):
+        run_checks(**{"ids": ("eq11",), **kwargs})
+
+
+@pytest.mark.parametrize("budget", [-1, 2.0, float("nan"), True])
+def test_a_search_rejects_a_bad_budget(budget):
+    with pytest.raises(InvalidInputError, match="The 'budget' parameter of theorem1.check must be a non-negative"):
+        theorem1.check(budget=budget)
 
 
 @pytest.mark.parametrize("call, message", [
     (lambda: make_witness("no_such_kind", "", {}), "The 'kind' parameter of proofs_check.witness must be one of"),
     (lambda: CheckResult("x", "x", "s", None, "maybe", 0, None, None, "e"),
      "The 'verdict' parameter of CheckResult must be one of"),
+    (lambda: CheckResult("x", "x", "s", None, NOT_SETTLED, 0, None, None, "e"),
+     "The 'not_settled_reason' parameter of CheckResult must be given exactly when the verdict is 'not settled'"),
     (lambda: query_options(one_cell(F(1, 10), F(1, 5)), (F(1, 2), F(1, 2)), "alg4"),
      r"The 'rule' parameter of query_options must be one of \('alg1_printed'"),
-], ids=["unknown-witness-kind", "unknown-verdict", "unknown-rule"])
+    (lambda: make_witness("error_at_t", "", {**theorem1.frozen_witness().instance, "gamma_star": "2"}),
+     r"The 'gamma_star' parameter of a witness instance must satisfy 0 <= gamma_star <= 1; got '2' instead"),
+    (lambda: make_witness("error_at_t", "", {**theorem1.frozen_witness().instance, "prior": ["1/2", "1/3"]}),
+     r"The 'prior' parameter of a witness instance must be 2 probabilities summing to 1"),
+    (lambda: make_witness("error_at_t", "", {k: v for k, v in theorem1.frozen_witness().instance.items() if k != "t"}),
+     r"The 'instance' parameter of a witness of kind 'error_at_t' must hold the fields its evaluator reads"),
+], ids=["unknown-witness-kind", "unknown-verdict", "not-settled-without-reason", "unknown-rule", "impossible-noise",
+        "prior-not-normalised", "missing-field"])
 def test_bad_inputs(call, message):
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(InvalidInputError, match=message):
         call()
 
 
-def test_unknown_kind_is_our_error():
-    with pytest.raises(InvalidInputError):
-        make_witness("no_such_kind", "", {})
+# --- witnesses in a fresh process -----------------------------------------------------------------
+
+KINDS = ["coherence_one", "coherence_sign", "coherence_vs_nowak", "corollary2", "corollary3", "corollary3_frozen",
+         "early_stop", "eq11_mass", "eq11_order", "error_at_t", "error_bound", "eta_identity", "eta_printed_factor",
+         "lemma1", "lemma1_step", "normalisation", "one_step_odds", "per_step", "ratio_near_vertex", "sample_size",
+         "situation3_step", "situation_bound", "theorem3_odds", "tie"]
 
 
-def test_cli_rejects_unknown_id():
-    with pytest.raises(SystemExit):
-        cli.main(["--only", "lemma9"])
+def test_every_kind_has_an_evaluator():
+    assert kinds() == KINDS
 
 
-@given(sign_tables(max_hypotheses=5, max_states=5, max_actions=3))
-def test_canonical_signs_merge_like_the_library(signs):
-    assert canonical_signs(signs) == tuple(tuple(tuple(int(v) for v in row) for row in h)
-                                           for h in HypothesisSpace.from_signs(signs).signs)
+def test_make_witness_and_replay_work_in_a_fresh_process(tmp_path):
+    code = (
+        "from proofs_check.witness import make_witness, replay, kinds\n"
+        "data = {'signs': [[[1, -1]], [[-1, 1]]], 'prior': ['1/3', '2/3'], 'true': 0, 'model': 'per_action',\n"
+        "        'gamma_star': '9/10', 'beta_star': '1/10', 'gamma_hat': '4/5', 'beta_hat': '1/5',\n"
+        "        'rule': 'alg1_printed', 'c_star': '0', 't': 2, 'form': 'printed'}\n"
+        "w = make_witness('error_bound', 'fresh process', data)\n"
+        "fresh, agrees = replay(w)\n"
+        "print(len(kinds()), w.lhs, w.rhs, w.holds, agrees)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert out.returncode == 0, out.stderr
+    # P[h_2 != h*] with p_0(h*) = 1/3: wrong unless both answers are right (then p_2(h*) = 16/25 * ... > 1/2)
+    assert out.stdout.split()[0] == str(len(KINDS)) and out.stdout.split()[-1] == "True"

@@ -1,0 +1,40 @@
+"""The evaluator of every kind of witness, in one explicit table.
+
+An evaluator takes a witness's JSON instance data and returns ``(lhs, rhs, relation)``
+computed in :class:`fractions.Fraction`. Each lives beside the check whose statement it
+evaluates; this table names them all, so :func:`proofs_check.witness.make_witness` and
+:func:`proofs_check.witness.replay` know every kind in any process, whatever has been
+imported before.
+"""
+
+from . import (claims, coherence_vs_nowak, corollary2, corollary3, eq9, eq11, lemma1, lemma2, situations, structure,
+               theorem1, theorem2, theorem3)
+
+__all__ = ["EVALUATORS"]
+
+EVALUATORS = {
+    "lemma1": lemma1.evaluate_lemma,
+    "lemma1_step": lemma1.evaluate_step,
+    "one_step_odds": lemma2.evaluate,
+    "error_at_t": theorem1.evaluate_error,
+    "ratio_near_vertex": theorem1.evaluate_ratio,
+    "error_bound": theorem2.evaluate_bound,
+    "sample_size": theorem2.evaluate_sample_size,
+    "per_step": theorem2.evaluate_step,
+    "corollary2": corollary2.evaluate,
+    "corollary3": corollary3.evaluate,
+    "corollary3_frozen": corollary3.evaluate_frozen,
+    "early_stop": theorem3.evaluate_stop,
+    "theorem3_odds": theorem3.evaluate_odds,
+    "eta_printed_factor": eq9.evaluate_printed,
+    "eta_identity": eq9.evaluate_identity,
+    "eq11_order": eq11.evaluate_order,
+    "eq11_mass": eq11.evaluate_mass,
+    "coherence_vs_nowak": coherence_vs_nowak.evaluate,
+    "coherence_sign": coherence_vs_nowak.evaluate_sign,
+    "situation_bound": situations.evaluate_bound,
+    "situation3_step": situations.evaluate_step,
+    "coherence_one": structure.evaluate_one,
+    "tie": claims.evaluate_tie,
+    "normalisation": claims.evaluate_normalisation,
+}
