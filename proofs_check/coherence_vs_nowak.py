@@ -25,7 +25,7 @@ __all__ = ["check", "evaluate", "evaluate_sign", "STATEMENT", "MIN_INSTANCES", "
 
 MIN_INSTANCES = 50
 """Spaces below which the verdict is not settled."""
-DEFAULT_BUDGET = 200
+DEFAULT_BUDGET = 250
 
 STATEMENT = ("For |A| = 2 (Assumption 1), the paper's c* = max_a min_mu max_h sum_i h([x]_i, a) mu(X_i) is at most "
              "Nowak's coherence min_mu max_h |sum_i h([x]_i) mu(X_i)|, sometimes strictly, and can be negative.")
@@ -86,7 +86,8 @@ def check(rng=None, budget=DEFAULT_BUDGET, deadline=None, atol=1e-7):
     lib_note = (f"The library's coherence and nowak_coherence agree with the certified values within {lib_dev:.2g}."
                 if coherence is not None else library.missing_note("coherence"))
     tried, undecided = quota.used, quota.rejected
-    evidence = (f"The 3-state chain world and {max(tried - 1, 0)} random two-action spaces with Assumption 1 (|H| = 2..6, N = 1..5; {undecided} with a "
+    evidence = (f"The 3-state chain world and {max(tried - 1, 0)} random two-action spaces with Assumption 1 "
+                f"(|H| = 2..6, N = 1..5; {undecided} with a "
                 f"certificate that was not tight skipped), both values certified exactly: c* > c_N in {above}, "
                 f"c* < c_N strictly in {strict}, c* < 0 in {negative}; smallest c_N - c* = {worst:.3g}. " + lib_note)
     witnesses = tuple(w for w in (above_w, strict_w, negative_w) if w is not None)

@@ -36,7 +36,7 @@ READINGS = ("at t, |H|", "at t, C_0", "every step, |H|", "every step, C_0")
 PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
 MIN_INSTANCES = 30
 """Instances below which the verdict is not settled."""
-DEFAULT_BUDGET = 45
+DEFAULT_BUDGET = 60
 
 
 def readings(inst, c_star, T):

@@ -40,7 +40,7 @@ PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
 SHARES = {"frozen": 1, "printed": 2, "repaired": 2}
 MIN_INSTANCES = 100
 """Instances (over the three searches) below which the verdict is not settled."""
-DEFAULT_BUDGET = 300
+DEFAULT_BUDGET = 400
 TAU = 4
 
 

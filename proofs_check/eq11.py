@@ -37,7 +37,7 @@ REPAIRED = ("P[u | x, r*] proportional to exp(-(u - r*(x))^2 / sigma), i.e. u ~ 
 
 MIN_INSTANCES = 100
 """Random triples below which the verdict is not settled."""
-DEFAULT_BUDGET = 200
+DEFAULT_BUDGET = 740
 LIBRARY_SPACES = 50
 
 

@@ -35,7 +35,7 @@ REPAIRED = ("The same with the factor (gammahat - betahat) in place of (gamma* -
 
 MIN_INSTANCES = 200
 """Instances below which the verdict is not settled."""
-DEFAULT_BUDGET = 3000
+DEFAULT_BUDGET = 4000
 
 
 def _one_minus_delta_star(inst, p, i):

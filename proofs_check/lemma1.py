@@ -34,7 +34,7 @@ __all__ = ["check", "lemma1_margin", "proof_step_pairs", "evaluate_lemma", "eval
 
 MIN_INSTANCES = 50
 """Spaces (with certified c*) below which the verdict is not settled."""
-DEFAULT_BUDGET = 200
+DEFAULT_BUDGET = 250
 
 STATEMENT = ("Lemma 1: if (X, H) is k-neighborly then for every p over H either some cell has W(p, [x]_i) <= c*, or "
              "some k-neighbour cells X_i, X_j have W(p, [x]_i) > c*, W(p, [x]_j) > c* and A*(p, [x]_i) != "

@@ -30,7 +30,7 @@ SPACES = dict(K=(2, 5), N=(1, 4), A=(2, 4), assumption1=True)
 SHARES = {"printed": 35, "repaired": 40, "below": 25}
 MIN_INSTANCES = 1000
 """Instances (over the three regions) below which the verdict is not settled."""
-DEFAULT_BUDGET = 10000
+DEFAULT_BUDGET = 15000
 
 
 def evaluate(data):

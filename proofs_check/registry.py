@@ -37,7 +37,8 @@ SEARCHES = {sid: module.check for sid, module in _MODULES.items()}
 WEIGHTS = {sid: module.DEFAULT_BUDGET for sid, module in _MODULES.items()}
 MIN_INSTANCES = {sid: module.MIN_INSTANCES for sid, module in _MODULES.items()}
 DERIVED = {"corollary1": (("theorem2",), corollary1.derive),
-           **{cid: (deps, lambda results, cid=cid: claims.derive(cid, results)) for cid, deps in claims.DEPENDS.items()}}
+           **{cid: (deps, lambda results, cid=cid: claims.derive(cid, results))
+              for cid, deps in claims.DEPENDS.items()}}
 IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "corollary2", "corollary3", "theorem3", "eq9", "eq11",
        "coherence_vs_nowak", "structure") + tuple(f"claim{i}" for i in range(1, 13))
 DEFAULT_BUDGET = sum(WEIGHTS.values())

@@ -34,7 +34,7 @@ STATEMENT = ("Appendix A.4, Situations 1-3 of a 1-neighbour pair query: E[eta | 
 
 MIN_INSTANCES = 500
 """Instances below which the verdict is not settled."""
-DEFAULT_BUDGET = 4000
+DEFAULT_BUDGET = 6000
 
 
 def situation(inst, p, i, j):

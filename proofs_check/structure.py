@@ -55,8 +55,8 @@ def evaluate_one(data):
 
 def _rows(N, m):
     """Every non-constant Assumption-1 hypothesis on N cells and m actions, as an (N, m) sign table."""
-    return [tuple(tuple(int(a == b) * 2 - 1 for b in range(m)) for a in choice) for choice in product(range(m), repeat=N)
-            if len(set(choice)) > 1]
+    return [tuple(tuple(int(a == b) * 2 - 1 for b in range(m)) for a in choice)
+            for choice in product(range(m), repeat=N) if len(set(choice)) > 1]
 
 
 def exhaustive_size(N, m):
@@ -132,7 +132,8 @@ def check(rng=None, budget=DEFAULT_BUDGET, deadline=None, atol=1e-7):
                                                                           ("neighborhood", neighborhood),
                                                                           ("bounds", bounds)) if m is None) + ".")
     evidence = (f"(a) {tried} random spaces (with and without Assumption 1), c* certified: the rule 'c* = 1 iff a "
-                f"hypothesis has one action optimal in every cell' failed {mismatch} times. (b) Exhaustively, every set "
+                f"hypothesis has one action optimal in every cell' failed {mismatch} times. (b) Exhaustively, every "
+                f"set "
                 f"of N - 1, N or N + 1 non-constant hypotheses with Assumption 1 on N cells: {rows}. Since N <= |X|, "
                 f"a space with |X| = 10 and |H| = 500 cannot be 1-neighborly with c* < 1. " + lib)
     witnesses = tuple(w for w in (one_w, below_w) if w is not None)

@@ -44,7 +44,7 @@ HORIZON = 20
 SHARES = {"consistency": 3, "martingale": 1, "near vertex": 1}
 MIN_INSTANCES = 100
 """Instances (over the three searches) below which the verdict is not settled."""
-DEFAULT_BUDGET = 600
+DEFAULT_BUDGET = 800
 
 
 def drift(inst):

@@ -47,7 +47,7 @@ MAX_BROKEN = 6  # beliefs breaking the per-step rate whose exact error curve is 
 SHARES = {"per-step": 1, "curves": 2}
 MIN_INSTANCES = 60
 """Instances meeting the conditions (per-step and curves together) below which the verdict is not settled."""
-DEFAULT_BUDGET = 150
+DEFAULT_BUDGET = 200
 LIBRARY_INSTANCES = 50  # instances on which the library's bounds are compared
 LIBRARY_QUERIES = 400   # draws of the library's GBS compared with Algorithm 1's admissible queries
 

@@ -38,7 +38,7 @@ TAU = 6
 SHARES = {"early stop": 1, "lemma 2": 3}
 MIN_INSTANCES = 400
 """Instances (over both searches) below which the verdict is not settled."""
-DEFAULT_BUDGET = 3000
+DEFAULT_BUDGET = 4000
 
 
 def stopped_wrong(inst, c_hat, tau, cell):

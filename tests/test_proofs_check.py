@@ -1,9 +1,12 @@
 """Tests of proofs_check: exact evaluation, witnesses, every check's verdict, budgets and determinism."""
 
+import ast
 import json
+import os
 import subprocess
 import sys
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
@@ -11,7 +14,8 @@ from hypothesis import strategies as st
 
 from gbs_theory.errors import InvalidInputError
 from gbs_theory.hypotheses import HypothesisSpace
-from proofs_check import cli, lemma2, theorem1
+import proofs_check
+from proofs_check import lemma2, theorem1
 from proofs_check.curves import rate
 from proofs_check.eq9 import identity_side
 from proofs_check.exact import (Instance, coherence_exact, error_probability,
@@ -248,7 +252,8 @@ def test_budget_splits_by_weight():
     shares = budgets(IDS, DEFAULT_BUDGET)
     assert shares == WEIGHTS and sum(shares.values()) == DEFAULT_BUDGET
     assert budgets(("claim3",), 123) == {"lemma2": 123}
-    assert budgets(("lemma2", "eq9"), 10) == dict(zip(("lemma2", "eq9"), split(10, (WEIGHTS["lemma2"], WEIGHTS["eq9"]))))
+    pair = ("lemma2", "eq9")
+    assert budgets(pair, 10) == dict(zip(pair, split(10, [WEIGHTS[s] for s in pair])))
 
 
 @pytest.mark.slow
@@ -358,7 +363,35 @@ def test_make_witness_and_replay_work_in_a_fresh_process(tmp_path):
         "w = make_witness('error_bound', 'fresh process', data)\n"
         "fresh, agrees = replay(w)\n"
         "print(len(kinds()), w.lhs, w.rhs, w.holds, agrees)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    env = {**os.environ, "PYTHONPATH": str(Path(proofs_check.__file__).parents[1])}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, env=env,
+                         timeout=300)
     assert out.returncode == 0, out.stderr
-    # P[h_2 != h*] with p_0(h*) = 1/3: wrong unless both answers are right (then p_2(h*) = 16/25 * ... > 1/2)
-    assert out.stdout.split()[0] == str(len(KINDS)) and out.stdout.split()[-1] == "True"
+    # each right answer multiplies the odds of h* by gammahat/betahat = 4: from 1:2, only two right answers
+    # (probability 81/100) make h* the MAP, so P[h_2 != h*] = 19/100; eps = 3/8, lambda = 3/32 (c* = 0),
+    # and the printed bound is 2 (29/32)^2 = 841/512
+    assert out.stdout.split() == [str(len(KINDS)), "19/100", "841/512", "True", "True"]
+
+
+@given(sign_tables(max_hypotheses=5, max_states=5, max_actions=3))
+def test_canonical_signs_merge_like_the_library(signs):
+    assert canonical_signs(signs) == tuple(tuple(tuple(int(v) for v in row) for row in h)
+                                           for h in HypothesisSpace.from_signs(signs).signs)
+
+
+# --- layout: checks do not use each other as libraries -------------------------------------------
+
+CHECK_MODULES = ("lemma1", "lemma2", "theorem1", "theorem2", "theorem3", "corollary1", "corollary2", "corollary3",
+                 "eq9", "eq11", "coherence_vs_nowak", "structure", "situations", "claims")
+
+
+@pytest.mark.parametrize("name", CHECK_MODULES)
+def test_a_check_imports_no_other_check(name):
+    tree = ast.parse((Path(proofs_check.__file__).parent / f"{name}.py").read_text())
+    imported = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            imported |= {node.module} if node.module else {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("proofs_check"):
+            imported |= {node.module.split(".")[1] if "." in node.module else a.name for a in node.names}
+    assert not imported & (set(CHECK_MODULES) - {name}), imported
