@@ -5,6 +5,11 @@ that takes the JSON instance data and returns ``(lhs, rhs, relation)`` computed 
 :class:`fractions.Fraction`. :func:`make_witness` is the only way a check creates a
 witness, so every reported witness has been recomputed exactly; :func:`replay`
 recomputes a saved one, and :func:`differences` says which of its values disagree.
+
+Both also recompute the witness with :func:`proofs_check.independent.recompute`, a
+brute-force evaluator that shares no code with the searches (it imports only the standard
+library): a witness whose two evaluations differ is never reported, and replaying a saved
+witness compares it with the independent values.
 """
 
 import json
@@ -13,8 +18,9 @@ from fractions import Fraction
 from pathlib import Path
 
 from gbs_theory._validation import fail
-from gbs_theory.errors import InvalidInputError
+from gbs_theory.errors import InvalidInputError, SolverError
 
+from . import independent
 from .result import Witness
 
 __all__ = ["kinds", "make_witness", "save_witness", "load_witness", "witness_from_dict", "replay", "differences",
@@ -53,9 +59,29 @@ def _evaluate(kind, instance):
     return Fraction(lhs), Fraction(rhs), relation
 
 
+def _recompute_independently(kind, instance):
+    try:
+        return independent.recompute(kind, instance)
+    except (KeyError, TypeError, ValueError, IndexError, ZeroDivisionError, AttributeError) as e:
+        fail("instance", f"a witness of kind {kind!r}", "meet the premises of its kind (independent re-evaluation)",
+             f"{type(e).__name__}: {e}")
+
+
 def make_witness(kind, description, instance):
-    """Evaluate ``instance`` exactly and wrap it as a :class:`Witness`."""
+    """Evaluate ``instance`` exactly, twice, and wrap it as a :class:`Witness`.
+
+    Raises
+    ------
+    SolverError
+        If the check's evaluator and the independent one (:mod:`proofs_check.independent`)
+        disagree on either side or on the relation: such a witness is never reported.
+    """
     lhs, rhs, relation = _evaluate(kind, instance)
+    again = _recompute_independently(kind, instance)
+    if (lhs, rhs, relation) != again:
+        raise SolverError(f"The witness of kind {kind!r} ({description}) does not re-verify: the check's evaluator "
+                          f"gives lhs = {lhs}, rhs = {rhs}, relation {relation!r}; the independent evaluator gives "
+                          f"lhs = {again[0]}, rhs = {again[1]}, relation {again[2]!r}.")
     return Witness(kind=kind, description=description, instance=instance, lhs=str(lhs), rhs=str(rhs),
                    relation=relation, holds=bool(RELATIONS[relation](lhs, rhs)))
 
@@ -123,7 +149,11 @@ def load_witness(path):
 
 
 def replay(witness):
-    """Recompute a witness; return ``(fresh, agrees)`` where ``agrees`` says both sides and the outcome match."""
+    """Recompute a witness; return ``(fresh, agrees)`` where ``agrees`` says both sides and the outcome match.
+
+    ``fresh`` holds the values of the independent evaluator, once the check's own evaluator
+    has validated the instance and agreed with them (see :func:`make_witness`).
+    """
     fresh = make_witness(witness.kind, witness.description, witness.instance)
     return fresh, not differences(witness, fresh)
 

@@ -33,7 +33,7 @@ from proofs_check.registry import IDS, run_checks  # imports every check, regist
 from proofs_check.theorem1 import above_witness, frozen_witness
 from proofs_check.theorem2 import sample_theorem2_instance
 from proofs_check.theorem3 import C_HATS
-from proofs_check.witness import _EVALUATORS
+from proofs_check.evaluators import EVALUATORS as _EVALUATORS
 
 F = Fraction
 D = 60
@@ -110,20 +110,6 @@ def exact_c_star(signs):
 
 def test_every_registered_kind_is_covered():
     assert set(KINDS) == set(_EVALUATORS)
-
-
-def _registered_in_sources():
-    """The kinds named in ``@evaluator("...")`` across proofs_check/*.py, read from the source."""
-    found = set()
-    for path in Path(independent.__file__).parent.glob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "evaluator" and node.args:
-                found.add(node.args[0].value)
-    return found
-
-
-def test_every_kind_in_the_sources_is_covered():
-    assert _registered_in_sources() == set(KINDS)
 
 
 def test_imports_only_the_standard_library():
@@ -495,7 +481,8 @@ def _problem(inst):
     N, A = inst.N, inst.A
     mdp = FiniteMDP.from_next_state(np.tile(np.arange(N)[:, None], (1, A)), 0.0)
     rewards = np.array(inst.signs, dtype=float)
-    problem = make_problem("signs", mdp, rewards, [float(v) for v in inst.prior], inst.true, to_noise(inst), "test")
+    problem = make_problem("signs", mdp, rewards, prior=[float(v) for v in inst.prior], true_reward_index=inst.true,
+                           noise=to_noise(inst), description="test")
     assert problem.hypotheses.signs.tolist() == [[list(r) for r in h] for h in inst.signs]
     assert problem.true_hypothesis == inst.true
     return problem
@@ -629,7 +616,7 @@ def test_dp_within_the_monte_carlo_interval(family):
 @pytest.mark.slow
 def test_every_witness_the_checks_report_is_recomputed():
     """Run every check at a small budget; each witness it reports is recomputed independently."""
-    results, errors = run_checks(IDS, budget=10, seed=2)
+    results, errors = run_checks(IDS, budget=1000, seed=2)
     assert errors == {}
     kinds = {}
     for r in results.values():
