@@ -3,7 +3,7 @@
 ``E[C_{t+1} | F_t, x]`` is computed exactly by enumerating the expert's answers, for
 every query cell ``x`` (so for every choice Algorithm 1 can make). Any prior is a valid
 ``p_0``, so a belief with full support is a valid ``F_0``. Three noise regions are
-searched (``theory.md``, claim 3): (7) as printed (``betahat >= beta*``, up to
+searched (``docs/theory/claims.md``, claim 3): (7) as printed (``betahat >= beta*``, up to
 ``1/(m - 1)``), the repaired region ``beta* <= betahat <= 1/m``, and ``betahat < beta*``.
 
 Unit of budget: one (space, prior, noise) instance, split over the three regions as
