@@ -22,7 +22,7 @@ from .mdp import FiniteMDP
 from .neighborhood import is_k_neighborly, neighbor_graph, neighborliness
 from .noise import NoiseModel
 from .problem import Problem, make_problem
-from .solve import bellman_residual, optimal_action_sets, q_values, solve_optimal_sets
+from .solve import bellman_residual, optimal_action_sets, policy_values, q_values, solve_optimal_sets
 from .strategies import EMG, GBS, IQBC, QueryStrategy, RandomQueries, RewardQueries
 from .summary import Summary, summarize, wilson_interval
 
@@ -35,6 +35,6 @@ __all__ = [
     "InvalidInputError", "NoiseModel", "NoisyExpert", "Problem", "QueryStrategy", "RandomQueries", "RewardQueries",
     "SolverError", "Summary", "TrialRecords",
     "bellman_residual", "conditions", "domains", "epsilon", "epsilon_printed", "expected_eta", "is_k_neighborly",
-    "make_problem", "neighbor_graph", "neighborliness", "optimal_action_sets", "q_values", "rate_lambda",
+    "make_problem", "neighbor_graph", "neighborliness", "optimal_action_sets", "policy_values", "q_values", "rate_lambda",
     "run_experiment", "sample_complexity", "solve_optimal_sets", "summarize", "theorem2_bound", "wilson_interval",
 ]

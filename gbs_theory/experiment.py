@@ -41,9 +41,8 @@ from .hypotheses import HypothesisSpace
 from .mdp import FiniteMDP
 from .noise import NoiseModel
 from .problem import Problem
-from .solve import q_values
+from .solve import policy_values, q_values
 from .strategies.base import STOP, QueryStrategy
-from .strategies.emg import policy_values
 from .summary import summarize
 
 __all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics"]

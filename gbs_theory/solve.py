@@ -19,8 +19,8 @@ from ._validation import check_array, check_finite, check_scalar, fail
 from .errors import ConvergenceWarning
 from .mdp import FiniteMDP
 
-__all__ = ["q_values", "solve_optimal_sets", "bellman_residual", "optimal_action_sets", "as_state_action_rewards"]
-
+__all__ = ["q_values", "solve_optimal_sets", "bellman_residual", "optimal_action_sets", "policy_values",
+           "as_state_action_rewards"]
 
 
 def as_state_action_rewards(mdp, rewards, owner="q_values"):
@@ -233,6 +233,79 @@ def optimal_action_sets(Q, *, atol=1e-9, rtol=1e-9):
     best = Qk.max(axis=2, keepdims=True)
     sets = Qk >= best - (atol + rtol * scale)
     return sets if Q.ndim == 3 else sets[0]
+
+
+def policy_values(mdp, rewards, policies):
+    """Values ``V^pi_r`` of deterministic policies, each under several rewards.
+
+    Solves ``V = r_pi + gamma P_pi V`` exactly, with ``r_pi(x) = r(x, pi(x))`` and
+    ``P_pi[x, y] = P[pi(x), x, y]``. The ``P`` policies become one single-action MDP on
+    ``P * X`` states, the disjoint union of their Markov chains, solved by :func:`q_values`
+    for all rewards at once (with one action, policy iteration is policy evaluation).
+
+    Parameters
+    ----------
+    mdp : FiniteMDP
+        ``X`` states, ``A`` actions.
+    rewards : array_like of float, shape (R, P, X, A)
+        ``rewards[j, p]`` is the ``j``-th state-action reward ``r[x, a]`` to evaluate
+        policy ``p`` under; broadcast views are fine (they are not copied).
+    policies : array_like of int, shape (P, X)
+        ``policies[p, x]``, the action policy ``p`` takes in state ``x``, in ``range(A)``.
+
+    Returns
+    -------
+    ndarray of float64, shape (R, P, X)
+        ``V[j, p] = r_pi + gamma P_pi V[j, p]`` for reward ``rewards[j, p]`` and policy
+        ``policies[p]``.
+
+    Raises
+    ------
+    InvalidInputError
+        If ``mdp`` is not a FiniteMDP, or ``rewards`` or ``policies`` do not have the shapes
+        above, finite rewards and actions in ``range(A)``.
+
+    Examples
+    --------
+    >>> mdp = FiniteMDP.from_next_state(np.array([[0, 1], [0, 1]]), gamma=0.5)
+    >>> r = np.array([[0.0, 0.0], [1.0, 1.0]])  # r[x, a]: 1 in state 1
+    >>> policy_values(mdp, r[None, None], np.array([[1, 1]])).tolist()  # go to state 1 and stay
+    [[[1.0, 2.0]]]
+    """
+    owner = "policy_values"
+    if not isinstance(mdp, FiniteMDP):
+        fail("mdp", owner, "be a FiniteMDP", f"an object of type {type(mdp).__name__}")
+    X, A = mdp.n_states, mdp.n_actions
+    rewards = check_array(rewards, "rewards", owner, shape=(None, None, X, A))
+    check_finite(rewards, "rewards", owner)
+    n_rewards, n_policies = rewards.shape[:2]
+    policies = _check_policies(policies, n_policies, X, A, owner)
+    rows = np.arange(X)
+    r_pi = rewards[:, np.arange(n_policies)[:, None], rows[None, :], policies].reshape(n_rewards, n_policies * X)
+    offset = (np.arange(n_policies) * X)[:, None]
+    if mdp.is_deterministic:
+        chain = FiniteMDP.from_next_state((mdp.next_state[rows, policies] + offset).reshape(-1, 1), mdp.gamma)
+    else:
+        blocks = [sp.csr_array(_policy_matrix(mdp, pi)) for pi in policies]
+        chain = FiniteMDP([sp.block_diag(blocks, format="csr")], mdp.gamma)
+    return q_values(chain, r_pi)[:, :, 0].reshape(n_rewards, n_policies, X)
+
+
+def _check_policies(policies, n_policies, X, A, owner):
+    pi = np.asarray(policies)
+    if pi.dtype.kind not in "iu" or pi.shape != (n_policies, X):
+        fail("policies", owner, f"be an integer array of shape ({n_policies}, {X}), one action per policy and state",
+             f"an array of shape {pi.shape} and dtype {pi.dtype}")
+    if ((pi < 0) | (pi >= A)).any():
+        fail("policies", owner, f"hold actions in range(0, {A})", repr(int(pi[(pi < 0) | (pi >= A)][0])))
+    return pi.astype(np.int64, copy=False)
+
+
+def _policy_matrix(mdp, pi):
+    """``P_pi[x, y] = P[pi(x), x, y]``, dense or sparse like ``mdp.P``."""
+    if mdp.is_sparse:
+        return sum(sp.diags_array((pi == a).astype(float)) @ mdp.P[a] for a in range(mdp.n_actions))
+    return mdp.P[pi, np.arange(mdp.n_states), :]
 
 
 def _expected_next(mdp, V):

@@ -3,10 +3,12 @@
 import numpy as np
 import pytest
 import scipy.sparse as sp
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 from gbs_theory import FiniteMDP, InvalidInputError, bellman_residual, optimal_action_sets, q_values
+from gbs_theory.solve import policy_values
 
 from .strategies import finite_mdps, seeds
 
@@ -117,6 +119,36 @@ def test_gamma_zero_gives_immediate_rewards():
     np.testing.assert_array_equal(q_values(mdp, R), R)
 
 
+_finite = st.floats(-10, 10, allow_nan=False)
+
+
+@settings(max_examples=20)
+@given(finite_mdps(), st.integers(1, 3), st.integers(1, 3), st.data())
+def test_policy_values_solve_the_bellman_equation(mdp, n_rewards, n_policies, data):
+    X, A = mdp.n_states, mdp.n_actions
+    R = data.draw(hnp.arrays(np.float64, (n_rewards, n_policies, X, A), elements=_finite))
+    pis = data.draw(hnp.arrays(np.int64, (n_policies, X), elements=st.integers(0, A - 1)))
+    Pd = mdp.dense_transitions()
+    as_sparse = FiniteMDP([sp.csr_array(Pd[a]) for a in range(A)], mdp.gamma)
+    rows = np.arange(X)
+    for m in (mdp, as_sparse):
+        V = policy_values(m, R, pis)
+        assert V.shape == (n_rewards, n_policies, X)
+        for p, pi in enumerate(pis):
+            v = V[:, p]
+            np.testing.assert_allclose(v, R[:, p, rows, pi] + mdp.gamma * v @ Pd[pi, rows].T, atol=1e-8)
+
+
+def test_hand_checked_policy_values():
+    # Two states, "stay" (0) or "move" (1), gamma = 0.5, reward 1 in state 1 whatever the action.
+    # Staying: V(0) = 0, V(1) = 1 / (1 - 0.5) = 2. Moving: V(1) = 1 + 0.5 V(0), V(0) = 0.5 V(1),
+    # so V(1) = 1 / (1 - 0.25) = 4/3 and V(0) = 2/3.
+    mdp = FiniteMDP.from_next_state(np.array([[0, 1], [1, 0]]), 0.5)
+    r = np.array([[0.0, 0.0], [1.0, 1.0]])
+    V = policy_values(mdp, r[None, None].repeat(2, axis=1), np.array([[0, 0], [1, 1]]))
+    np.testing.assert_allclose(V[0], [[0.0, 2.0], [2 / 3, 4 / 3]], rtol=1e-14)
+
+
 _mdp = FiniteMDP(np.full((2, 3, 3), 1 / 3), 0.9)
 BAD = [
     ("nan-reward", lambda: q_values(_mdp, np.array([[0.0, np.nan, 1.0]])), r"'rewards'.*finite.*nan at index \(0, 1\)"),
@@ -129,6 +161,18 @@ BAD = [
     ("sets-nan", lambda: optimal_action_sets(np.array([[[np.nan, 0.0]]])), r"'Q'.*finite"),
     ("sets-negative-tol", lambda: optimal_action_sets(np.zeros((1, 1, 2)), atol=-1.0), r"'atol'.*got -1.0"),
     ("sets-no-actions", lambda: optimal_action_sets(np.zeros((1, 2, 0))), r"'Q'.*at least one state and one action"),
+    ("values-mdp", lambda: policy_values("mdp", np.zeros((1, 1, 3, 2)), np.zeros((1, 3), int)),
+     r"'mdp' parameter of policy_values must be a FiniteMDP"),
+    ("values-reward-shape", lambda: policy_values(_mdp, np.zeros((1, 3, 2)), np.zeros((1, 3), int)),
+     r"'rewards' parameter of policy_values must have shape \(any, any, 3, 2\); got shape \(1, 3, 2\)"),
+    ("values-reward-nan", lambda: policy_values(_mdp, np.full((1, 1, 3, 2), np.nan), np.zeros((1, 3), int)),
+     r"'rewards' parameter of policy_values must contain only finite values"),
+    ("values-policy-shape", lambda: policy_values(_mdp, np.zeros((1, 2, 3, 2)), np.zeros((1, 3), int)),
+     r"'policies' parameter of policy_values must be an integer array of shape \(2, 3\)"),
+    ("values-policy-float", lambda: policy_values(_mdp, np.zeros((1, 1, 3, 2)), np.zeros((1, 3))),
+     r"'policies'.*integer array.*dtype float64"),
+    ("values-policy-range", lambda: policy_values(_mdp, np.zeros((1, 1, 3, 2)), np.array([[0, 2, 1]])),
+     r"'policies' parameter of policy_values must hold actions in range\(0, 2\); got 2 instead"),
 ]
 
 

@@ -284,30 +284,6 @@ def test_bad_inputs(call, message):
         call()
 
 
-@settings(max_examples=10)
-@given(seed=seeds)
-def test_policy_values_solve_the_bellman_equation(seed):
-    from gbs_theory.strategies.emg import policy_values
-
-    rng = np.random.default_rng(seed)
-    X, A = 6, 3
-    P = rng.random((A, X, X)) * (rng.random((A, X, X)) < 0.5)
-    P[:, :, 0] += 1e-3
-    P /= P.sum(axis=2, keepdims=True)
-    nxt = rng.integers(X, size=(X, A))
-    R = rng.normal(size=(2, X, A))
-    pis = rng.integers(A, size=(3, X))
-    import scipy.sparse as sp
-
-    sparse = FiniteMDP([sp.csr_array(P[a]) for a in range(A)], 0.9)
-    for mdp in (FiniteMDP(P, 0.9), sparse, FiniteMDP.from_next_state(nxt, 0.9)):
-        Pd = mdp.dense_transitions()
-        V = policy_values(mdp, np.broadcast_to(R[:, None], (2, 3, X, A)), pis)
-        for p, pi in enumerate(pis):
-            v = V[:, p]
-            np.testing.assert_allclose(v, R[:, np.arange(X), pi] + 0.9 * v @ Pd[pi, np.arange(X)].T, atol=1e-9)
-
-
 def test_gbs_v1_repaired_computes_c_star_when_not_given():
     from gbs_theory.coherence import coherence
 

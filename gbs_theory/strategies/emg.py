@@ -32,54 +32,15 @@ semi-autonomous agents. AAAI.
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from .._validation import check_scalar, fail
 from ..belief import TIE_ATOL, distinct_rows, membership_matrix
 from ..mdp import FiniteMDP
 from ..noise import NoiseModel
-from ..solve import as_state_action_rewards, q_values
+from ..solve import as_state_action_rewards, policy_values, q_values
 from .base import Queries, QueryStrategy, check_tie, tied_choice, uniforms
 
-__all__ = ["EMG", "policy_values", "hypothesis_rewards"]
-
-
-def policy_values(mdp, rewards, policies):
-    """Values ``V^pi_r`` of deterministic policies under several rewards each.
-
-    The ``P`` policies become one single-action MDP on ``P * X`` states, the disjoint union
-    of their Markov chains, solved exactly by :func:`~gbs_theory.solve.q_values` for all
-    rewards at once (one action: policy evaluation).
-
-    Parameters
-    ----------
-    mdp : FiniteMDP
-    rewards : ndarray of shape (R, P, X, A)
-        ``R`` rewards for each policy.
-    policies : ndarray of int, shape (P, X)
-
-    Returns
-    -------
-    ndarray of shape (R, P, X)
-        ``V[j, p] = r_pi + gamma P_pi V`` for reward ``rewards[j, p]`` and policy ``policies[p]``.
-    """
-    n_rewards, n_policies, X, _ = rewards.shape
-    rows = np.arange(X)
-    r_pi = rewards[:, np.arange(n_policies)[:, None], rows[None, :], policies].reshape(n_rewards, n_policies * X)
-    offset = (np.arange(n_policies) * X)[:, None]
-    if mdp.is_deterministic:
-        chain = FiniteMDP.from_next_state((mdp.next_state[rows, policies] + offset).reshape(-1, 1), mdp.gamma)
-    else:
-        blocks = [sp.csr_array(_policy_matrix(mdp, pi)) for pi in policies]
-        chain = FiniteMDP([sp.block_diag(blocks, format="csr")], mdp.gamma)
-    return q_values(chain, r_pi)[:, :, 0].reshape(n_rewards, n_policies, X)
-
-
-def _policy_matrix(mdp, pi):
-    """``P_pi[x, y] = P[pi(x), x, y]``, dense or sparse like ``mdp.P``."""
-    if mdp.is_sparse:
-        return sum(sp.diags_array((pi == a).astype(float)) @ mdp.P[a] for a in range(mdp.n_actions))
-    return mdp.P[pi, np.arange(mdp.n_states), :]
+__all__ = ["EMG", "hypothesis_rewards"]
 
 
 def hypothesis_rewards(problem):
