@@ -8,8 +8,9 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from gbs_theory import AssumptionViolationError, AssumptionWarning, InvalidInputError
-from gbs_theory.bounds import (conditions, epsilon, epsilon_printed, expected_eta, initial_odds, rate_lambda,
-                               sample_complexity, theorem2_bound)
+from gbs_theory.bounds import (epsilon, epsilon_printed, expected_eta, initial_odds, rate_lambda, sample_complexity,
+                               theorem2_bound)
+from gbs_theory.conditions import conditions
 from gbs_theory.domains import chain_world
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.noise import NoiseModel
@@ -265,6 +266,19 @@ def test_neighborliness_and_c_star_are_computed_when_not_given():
     assert r.applicable == conditions(hs, noise, h, c_star=CHAIN_C_STAR, neighborliness=1).applicable
 
 
+def test_precomputed_structure_gives_the_same_report():
+    from gbs_theory.coherence import coherence
+    from gbs_theory.neighborhood import neighborliness
+
+    for beta_hat in (0.2, None):
+        hs, noise, h = _chain(beta_hat=beta_hat)
+        computed = conditions(hs, noise, h)
+        result = coherence(hs)
+        assert conditions(hs, noise, h, coherence=result, neighborliness=neighborliness(hs)) == computed
+        assert conditions(hs, noise, h, c_star=result.c_star, neighborliness=neighborliness(hs)) == computed
+        assert conditions(hs, noise, h, coherence=result) == computed
+
+
 def test_exact_noise_leaves_every_bound_silent():
     hs, noise, h = _chain(beta_hat=None)
     r = conditions(hs, noise, h, c_star=CHAIN_C_STAR, neighborliness=1)
@@ -398,6 +412,16 @@ def _hs():
     return chain_world(4, true_boundary=1).hypotheses
 
 
+def _hs3():
+    return HypothesisSpace.from_signs(np.array([[[1, -1, -1], [-1, 1, -1]], [[-1, 1, -1], [-1, -1, 1]]]))
+
+
+def _coherence_of_hs():
+    from gbs_theory.coherence import coherence
+
+    return coherence(_hs())
+
+
 BAD = [
     ("epsilon noise", lambda: epsilon(0.1), InvalidInputError,
      "The 'noise' parameter of epsilon must be a NoiseModel; got an object of type float instead."),
@@ -462,6 +486,17 @@ BAD = [
      "The 'c_star' parameter of conditions must be 1, since hypothesis 0 has action 0 optimal in every cell"),
     ("conditions neighborliness", lambda: conditions(_hs(), _N2, c_star=0.0, neighborliness=-1),
      InvalidInputError, "The 'neighborliness' parameter of conditions must satisfy 0 <= neighborliness"),
+    ("conditions coherence type", lambda: conditions(_hs(), _N2, coherence=-1.0, neighborliness=1),
+     InvalidInputError, "The 'coherence' parameter of conditions must be a CoherenceResult (from "
+     "gbs_theory.coherence.coherence); got an object of type float instead."),
+    ("conditions coherence and c*", lambda: conditions(_hs(), _N2, coherence=_coherence_of_hs(), c_star=-1.0,
+                                                       neighborliness=1),
+     InvalidInputError, "The 'c_star' parameter of conditions must be left out when coherence is given (c* is "
+     "coherence.c_star); got -1.0 instead."),
+    ("conditions coherence of another space",
+     lambda: conditions(_hs3(), NoiseModel.per_action(0.1, 3, 0.2), coherence=_coherence_of_hs(), neighborliness=1),
+     InvalidInputError, "The 'coherence' parameter of conditions must be the coherence of a space with m = 3 "
+     "actions; got a result over 2 actions instead."),
 ]
 
 

@@ -351,9 +351,11 @@ def _structure_sections(problem, structure, out, figures):
 
 def _bound_numbers(mod, problem, noise, structure, delta):
     """The conditions report, epsilon in both forms and Corollary 1's sample complexity for one noise model."""
+    from ..conditions import conditions
+
     hs = problem.hypotheses
     coherence, neighborhood = structure["coherence"], structure["neighborhood"]
-    report = mod.conditions(hs, noise, problem.true_hypothesis,
+    report = conditions(hs, noise, problem.true_hypothesis,
                             c_star=None if coherence.missing else coherence.value.c_star,
                             neighborliness=None if neighborhood.missing else neighborhood.value["neighborliness"])
     return {"noise": noise, "conditions": report, "epsilon": mod.epsilon(noise),
@@ -364,7 +366,7 @@ def _bound_numbers(mod, problem, noise, structure, delta):
 
 def _bounds(problem, noise, structure, delta):
     """The bound numbers of the report's noise and, if different, of the exact noise model."""
-    names = ("conditions", "epsilon", "epsilon_printed", "sample_complexity", "theorem2_bound")
+    names = ("epsilon", "epsilon_printed", "sample_complexity", "theorem2_bound")
     noises = {"report": noise} if noise.is_exact else {"report": noise, "exact": _exact(noise)}
     return {k: _attempt("bounds", names, lambda mod, n=n: _bound_numbers(mod, problem, n, structure, delta))
             for k, n in noises.items()}

@@ -107,10 +107,10 @@ def _who(kind):
 
 
 def conditions_section(bounds):
-    """Every assumption of Theorems 1-3 and Corollaries 1-3 here, and which statements apply (``bounds.conditions``).
+    """Every assumption of Theorems 1-3 and Corollaries 1-3 here, and which statements apply (``conditions``).
 
     ``bounds`` maps ``"report"`` (and ``"exact"`` when the report's learner is not exact) to
-    outcomes holding a :class:`~gbs_theory.bounds.ConditionsReport` under ``"conditions"``.
+    outcomes holding a :class:`~gbs_theory.conditions.ConditionsReport` under ``"conditions"``.
     """
     title = "Conditions of the theorems"
     if bounds["report"].missing:
