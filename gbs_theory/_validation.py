@@ -12,7 +12,14 @@ import numpy as np
 
 from .errors import InvalidInputError
 
-__all__ = ["fail", "check_scalar", "check_array", "check_finite", "check_probability_vector", "check_index"]
+__all__ = ["fail", "as_array", "check_choice", "check_scalar", "check_array", "check_finite",
+           "check_probability_vector", "check_index", "check_indices"]
+
+# The dtype kinds an input may have to become an array of a given kind: numbers become
+# floats, integers become integers, booleans stay booleans. Booleans are not numbers here
+# (a mask passed as a probability is a mistake), nor are strings, complex or object arrays.
+_ACCEPTED_KINDS = {"f": "fiu", "i": "iu", "u": "iu", "b": "b"}
+_KIND_NAMES = {"f": "real numbers", "i": "integers", "u": "integers", "b": "booleans"}
 
 
 def fail(name, owner, rule, got):
@@ -57,8 +64,49 @@ def check_scalar(x, name, owner, *, kind=numbers.Real, low=None, high=None,
     return int(x) if kind is numbers.Integral else float(x)
 
 
+def as_array(x, name, owner, *, kind=None):
+    """``numpy.asarray(x)``, refusing ragged nested sequences and, with ``kind``, foreign dtypes.
+
+    Parameters
+    ----------
+    x : object
+        The value to convert (not copied when already an array).
+    name, owner : str
+        The argument's name and the function or class it belongs to (for the message).
+    kind : {"f", "i", "u", "b"} or None
+        The dtype kind the caller will convert to (real, integer, unsigned, boolean); ``x``
+        must then hold numbers (``"f"``: integers or reals), integers or booleans. Strings,
+        complex numbers, objects and, for numbers, booleans are refused rather than cast.
+    """
+    try:
+        a = np.asarray(x)
+    except ValueError:
+        fail(name, owner, "be a regular array (nested sequences of equal lengths)", _ragged_summary(x))
+    if kind is not None and a.dtype.kind not in _ACCEPTED_KINDS[kind]:
+        fail(name, owner, f"hold {_KIND_NAMES[kind]}", _summary_safe(x) if a.ndim == 0 else
+             f"an array of dtype {a.dtype}")
+    return a
+
+
+def _ragged_summary(x):
+    lengths = sorted({len(v) if hasattr(v, "__len__") else 0 for v in x}) if hasattr(x, "__iter__") else []
+    return f"a ragged sequence (sub-sequences of lengths {lengths})" if len(lengths) > 1 else \
+        "a ragged sequence (sub-sequences of unequal lengths)"
+
+
+def check_choice(x, name, owner, choices):
+    """Validate that ``x`` is one of the strings ``choices`` and return it."""
+    if not isinstance(x, str) or x not in choices:
+        fail(name, owner, f"be one of {tuple(choices)}", _summary_safe(x))
+    return x
+
+
 def check_array(x, name, owner, *, ndim=None, dtype=np.float64, shape=None):
     """Convert ``x`` to an array of ``dtype`` and check its rank and shape.
+
+    ``x`` must already hold values of that kind (see :func:`as_array`): numbers for a float
+    dtype, integers for an integer one; a numeric string, a boolean or a complex number is
+    refused, not cast.
 
     Parameters
     ----------
@@ -67,10 +115,7 @@ def check_array(x, name, owner, *, ndim=None, dtype=np.float64, shape=None):
     shape : tuple or None
         Expected shape; ``None`` entries match any length.
     """
-    try:
-        a = np.asarray(x, dtype=dtype)
-    except (TypeError, ValueError):
-        fail(name, owner, f"be convertible to an array of {np.dtype(dtype).name}", _summary_safe(x))
+    a = as_array(x, name, owner, kind=np.dtype(dtype).kind).astype(dtype, copy=False)
     if ndim is not None:
         allowed = (ndim,) if isinstance(ndim, int) else tuple(ndim)
         if a.ndim not in allowed:
@@ -120,3 +165,18 @@ def check_probability_vector(p, name, owner, *, size=None, atol=1e-9):
 def check_index(i, name, owner, n):
     """Validate an integer index in ``range(n)`` and return it as ``int``."""
     return check_scalar(i, name, owner, kind=numbers.Integral, low=0, high=n - 1)
+
+
+def check_indices(idx, name, owner, n, *, length=None):
+    """Validate a 1-D array of integer indices in ``range(n)`` (of ``length`` entries when given).
+
+    Returns it as int64. Booleans and floats are refused, even integral ones.
+    """
+    a = np.asarray(idx)
+    if a.ndim != 1 or a.dtype.kind not in "iu" or (length is not None and a.size != length):
+        size = "" if length is None else f" of length {length}"
+        fail(name, owner, f"be a 1-D array of integers{size}", _summary_safe(idx))
+    bad = (a < 0) | (a >= n)
+    if bad.any():
+        fail(name, owner, f"lie in range(0, {n})", f"{int(a[bad][0])!r} at index {int(np.argmax(bad))}")
+    return a.astype(np.int64, copy=False)

@@ -22,6 +22,7 @@ that lost all their mass drop out of it; the posteriors themselves stay float64.
 ``T = 1`` (in float64).
 """
 
+import numbers
 import warnings
 import weakref
 from dataclasses import dataclass
@@ -29,7 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import logsumexp
 
-from ._validation import check_array, check_finite, check_index, check_probability_vector, check_scalar, fail
+from ._validation import (check_array, check_finite, check_index, check_indices, check_probability_vector,
+                          check_scalar, fail)
 from .errors import AssumptionWarning
 from .hypotheses import HypothesisSpace
 from .noise import NoiseModel
@@ -162,9 +164,28 @@ class Beliefs:
     log_probabilities: np.ndarray
     rewards: np.ndarray = None
 
+    def __post_init__(self):
+        # Shapes, types and NaN only: the rows' normalisation and the rewards' finiteness are
+        # the caller's promise (every update renormalises; Belief checks the rewards once), since
+        # checking them here would cost a logsumexp and a pass over (K, X) at every step.
+        owner = "Beliefs"
+        if not isinstance(self.hs, HypothesisSpace):
+            fail("hs", owner, "be a HypothesisSpace", f"an object of type {type(self.hs).__name__}")
+        log_p = check_array(self.log_probabilities, "log_probabilities", owner, shape=(None, self.hs.n_hypotheses))
+        if np.isnan(log_p).any() or (log_p == np.inf).any():
+            fail("log_probabilities", owner, "hold log-probabilities (finite or -inf, never NaN or +inf)",
+                 repr(float(log_p[np.isnan(log_p) | (log_p == np.inf)][0])))
+        object.__setattr__(self, "log_probabilities", log_p)
+        if self.rewards is not None:
+            r = check_array(self.rewards, "rewards", owner, shape=(self.hs.n_hypotheses, self.hs.n_states))
+            object.__setattr__(self, "rewards", r)
+
     @classmethod
     def from_prior(cls, hs, n_trials, rewards=None):
-        """``n_trials`` copies of the prior of ``hs``."""
+        """``n_trials`` copies of the prior of ``hs``; ``rewards`` (K, X) as in the class."""
+        n_trials = check_scalar(n_trials, "n_trials", "Beliefs.from_prior", kind=numbers.Integral, low=0)
+        if not isinstance(hs, HypothesisSpace):
+            fail("hs", "Beliefs.from_prior", "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
         log_p = np.broadcast_to(_log(hs.prior), (n_trials, hs.n_hypotheses)).copy()
         return cls(hs, log_p, rewards)
 
@@ -254,13 +275,7 @@ class Beliefs:
         return self._renormalised(self.log_probabilities + step, owner, "value")
 
     def _indices(self, idx, name, owner, n):
-        a = np.asarray(idx)
-        if a.shape != (self.n_trials,) or not np.issubdtype(a.dtype, np.integer):
-            fail(name, owner, f"be {self.n_trials} integer(s), one per row", f"{a!r}")
-        bad = (a < 0) | (a >= n)
-        if bad.any():
-            fail(name, owner, f"lie in range(0, {n})", repr(int(a[bad][0])))
-        return a.astype(np.int64)
+        return check_indices(idx, name, owner, n, length=self.n_trials)
 
     def _renormalised(self, log_p, owner, what):
         total = logsumexp(log_p, axis=1, keepdims=True)

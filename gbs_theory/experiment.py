@@ -425,6 +425,14 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
                    noise, expert, sigma_hat, n_steps, seed)
     root = None
     if directory is not None:
+        if not isinstance(directory, (str, os.PathLike)):
+            fail("directory", owner, "be a path (str or os.PathLike) or None",
+                 f"an object of type {type(directory).__name__}")
+        taken = {}
+        for name in named:
+            if taken.setdefault(_safe(name), name) != name:
+                fail("strategies", owner, "have names that stay distinct as folder names (letters, digits, - and _ "
+                     "are kept, other characters become _)", f"{taken[_safe(name)]!r} and {name!r}")
         key = _digest(_FORMAT, _problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)
         root = Path(directory) / f"{_safe(problem.name)}-{key}"
     tasks, done, folders = [], {}, {}
@@ -504,6 +512,8 @@ def _named_strategies(strategies, owner):
     if not named:
         fail("strategies", owner, "hold at least one strategy", "none")
     for name, s in named.items():
+        if not isinstance(name, str) or not name:
+            fail("strategies", owner, "be named by non-empty strings (the keys of a dict)", repr(name))
         if not isinstance(s, QueryStrategy):
             fail("strategies", owner, "hold QueryStrategy objects", f"{type(s).__name__} under {name!r}")
     return named

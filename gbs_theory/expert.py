@@ -4,7 +4,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validation import check_array, check_index, check_scalar, fail
+from ._rng import as_generator, check_generators
+from ._validation import check_array, check_finite, check_index, check_indices, check_scalar, fail
 from .hypotheses import HypothesisSpace
 from .noise import NoiseModel
 
@@ -69,7 +70,8 @@ class NoisyExpert:
         if not isinstance(self.noise, NoiseModel):
             fail("noise", owner, "be a NoiseModel", f"an object of type {type(self.noise).__name__}")
         if self.true_reward is not None:
-            r = check_array(self.true_reward, "true_reward", owner, shape=(self.hs.n_states,)).copy()
+            r = check_finite(check_array(self.true_reward, "true_reward", owner, shape=(self.hs.n_states,)),
+                             "true_reward", owner).copy()
             r.setflags(write=False)
             object.__setattr__(self, "true_reward", r)
         if self.sigma is not None:
@@ -91,24 +93,29 @@ class NoisyExpert:
 
     def answer_actions(self, cells, rngs):
         """One noisy action per queried cell; ``cells`` (T,), one generator per entry; returns (T,) int64."""
-        cells = np.asarray(cells, dtype=np.int64)
-        u = np.array([g.random() for g in rngs])
+        owner = "NoisyExpert.answer_actions"
+        cells = check_indices(cells, "cells", owner, self.hs.n_cells)
+        u = np.array([g.random() for g in check_generators(rngs, owner, cells.size)])
         cdf = np.cumsum(self.answer_table[cells], axis=1)
         return np.minimum((cdf <= u[:, None] * cdf[:, -1:]).sum(axis=1), self.hs.n_actions - 1)
 
     def answer_rewards(self, states, rngs):
         """One noisy reward per queried state (eq. 11); ``states`` (T,); returns (T,) float64."""
+        owner = "NoisyExpert.answer_rewards"
         if self.true_reward is None or self.sigma is None:
-            fail("true_reward, sigma", "NoisyExpert.answer_rewards", "be given to answer reward queries", "None")
-        z = np.array([g.standard_normal() for g in rngs])
-        return self.true_reward[np.asarray(states, dtype=np.int64)] + np.sqrt(self.sigma / 2.0) * z
+            fail("true_reward, sigma", owner, "be given to answer reward queries", "None")
+        states = check_indices(states, "states", owner, self.hs.n_states)
+        z = np.array([g.standard_normal() for g in check_generators(rngs, owner, states.size)])
+        return self.true_reward[states] + np.sqrt(self.sigma / 2.0) * z
 
     def answer_action(self, cell, rng):
-        """One noisy action at ``cell``, drawn from ``rng`` (anything ``default_rng`` accepts)."""
-        cell = check_index(cell, "cell", "NoisyExpert.answer_action", self.hs.n_cells)
-        return int(self.answer_actions([cell], [np.random.default_rng(rng)])[0])
+        """One noisy action at ``cell``, drawn from ``rng`` (a seed or generator, see :func:`~gbs_theory._rng.as_generator`)."""
+        owner = "NoisyExpert.answer_action"
+        cell = check_index(cell, "cell", owner, self.hs.n_cells)
+        return int(self.answer_actions([cell], [as_generator(rng, owner)])[0])
 
     def answer_reward(self, state, rng):
         """One noisy reward at ``state`` (eq. 11), drawn from ``rng``."""
-        state = check_index(state, "state", "NoisyExpert.answer_reward", self.hs.n_states)
-        return float(self.answer_rewards([state], [np.random.default_rng(rng)])[0])
+        owner = "NoisyExpert.answer_reward"
+        state = check_index(state, "state", owner, self.hs.n_states)
+        return float(self.answer_rewards([state], [as_generator(rng, owner)])[0])

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import check_array, check_probability_vector, fail
+from ._validation import as_array, check_probability_vector, fail
 from .solve import solve_optimal_sets
 
 __all__ = ["HypothesisSpace"]
@@ -85,7 +85,7 @@ class HypothesisSpace:
             prior is not a probability vector of length K_in.
         """
         owner = "HypothesisSpace.from_optimal_sets"
-        arr = np.asarray(sets)
+        arr = as_array(sets, "sets", owner)
         if arr.dtype != np.bool_:
             fail("sets", owner, "be a boolean array", f"dtype {arr.dtype}")
         _check_rank3(arr, "sets", owner)
@@ -95,10 +95,11 @@ class HypothesisSpace:
     def from_signs(cls, signs, prior=None):
         """Build H from ``+-1`` tables ``signs[k, x, a] = h_k(x, a)`` of shape (K_in, X, A).
 
-        See :meth:`from_optimal_sets` for ``prior``.
+        ``signs`` holds integers or reals, each -1 or +1 (not booleans: use
+        :meth:`from_optimal_sets` for masks). See :meth:`from_optimal_sets` for ``prior``.
         """
         owner = "HypothesisSpace.from_signs"
-        arr = np.asarray(signs)
+        arr = as_array(signs, "signs", owner, kind="f")
         _check_rank3(arr, "signs", owner)
         if not np.isin(arr, (-1, 1)).all():
             bad = tuple(int(i) for i in np.argwhere(~np.isin(arr, (-1, 1)))[0])

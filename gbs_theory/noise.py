@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import check_array, check_finite, check_index, check_scalar, fail
+from ._validation import check_array, check_choice, check_finite, check_index, check_scalar, fail
 from .errors import AssumptionViolationError
 
 __all__ = ["NoiseModel"]
@@ -31,6 +31,8 @@ _MODELS = ("per_action", "aggregated")
 def _as_probability(value, name, owner):
     a = check_array(value, name, owner, ndim=(0, 1))
     check_finite(a, name, owner)
+    if a.size == 0:
+        fail(name, owner, "be a probability or a non-empty array of them, one per cell", "an empty array")
     if ((a < 0) | (a > 1)).any():
         fail(name, owner, "lie in [0, 1]", repr(float(a.min() if (a < 0).any() else a.max())))
     if a.ndim == 0:
@@ -79,8 +81,13 @@ class NoiseModel:
 
     def __post_init__(self):
         owner = "NoiseModel"
-        if self.model not in _MODELS:
-            fail("model", owner, f"be one of {_MODELS}", repr(self.model))
+        check_choice(self.model, "model", owner, _MODELS)
+        atol = check_scalar(self.atol, "atol", owner, low=0.0)
+        if self.model == "per_action" and self.n_actions is None:
+            fail("n_actions", owner, "be an integer >= 2 for the per_action model", "None")
+        if self.n_actions is not None:
+            m = _check_n_actions(self.n_actions, self.model, owner)
+            object.__setattr__(self, "n_actions", m)
         gs = _as_probability(self.gamma_star, "gamma_star", owner)
         bs = _as_probability(self.beta_star, "beta_star", owner)
         gh = gs if self.gamma_hat is None else _as_probability(self.gamma_hat, "gamma_hat", owner)
@@ -94,14 +101,9 @@ class NoiseModel:
             fail("gamma_star, beta_star, gamma_hat, beta_hat", owner,
                  "be scalars or arrays of one common shape (N,), indexed by cell", f"shapes {sorted(shapes)}")
         if self.model == "per_action":
-            if self.n_actions is None or isinstance(self.n_actions, bool) or int(self.n_actions) != self.n_actions \
-                    or self.n_actions < 2:
-                fail("n_actions", owner, "be an integer >= 2 for the per_action model", repr(self.n_actions))
-            m = int(self.n_actions)
-            object.__setattr__(self, "n_actions", m)
             for g, b, which in ((gs, bs, "star"), (gh, bh, "hat")):
                 total = np.asarray(g) + (m - 1) * np.asarray(b)
-                if np.any(np.abs(total - 1) > self.atol):
+                if np.any(np.abs(total - 1) > atol):
                     fail(f"gamma_{which}, beta_{which}", owner,
                          f"satisfy gamma + (m - 1) * beta = 1 with m = {m} (eq. 6); use "
                          f"NoiseModel.per_action(beta, n_actions) or model='aggregated' (eq. 10)",
@@ -109,28 +111,40 @@ class NoiseModel:
         else:
             for g, b, which in ((gs, bs, "star"), (gh, bh, "hat")):
                 total = np.asarray(g) + np.asarray(b)
-                if np.any(np.abs(total - 1) > self.atol):
+                if np.any(np.abs(total - 1) > atol):
                     fail(f"gamma_{which}, beta_{which}", owner,
                          "satisfy gamma + beta = 1 in the aggregated model (eq. 10)",
                          f"gamma + beta = {float(np.max(total))!r}")
 
     @classmethod
     def per_action(cls, beta_star, n_actions, beta_hat=None):
-        """The per-action model of eqs. (2) and (6), with ``gamma = 1 - (m - 1) beta``."""
-        m = n_actions
-        bs = np.asarray(beta_star, dtype=float)
-        bh = bs if beta_hat is None else np.asarray(beta_hat, dtype=float)
-        return cls(gamma_star=_scalar_or(1 - (m - 1) * bs), beta_star=_scalar_or(bs),
-                   gamma_hat=_scalar_or(1 - (m - 1) * bh), beta_hat=_scalar_or(bh),
+        """The per-action model of eqs. (2) and (6), with ``gamma = 1 - (m - 1) beta``.
+
+        ``beta_star`` and ``beta_hat`` (scalars or arrays of shape (N,)) must lie in
+        ``[0, 1 / (m - 1)]`` so that ``gamma >= 0``; ``n_actions = m >= 2``.
+        """
+        owner = "NoiseModel.per_action"
+        m = _check_n_actions(n_actions, "per_action", owner)
+        bs = _per_action_beta(beta_star, "beta_star", m, owner)
+        bh = bs if beta_hat is None else _per_action_beta(beta_hat, "beta_hat", m, owner)
+        return cls(gamma_star=_scalar_or(1 - (m - 1) * np.asarray(bs)), beta_star=bs,
+                   gamma_hat=_scalar_or(1 - (m - 1) * np.asarray(bh)), beta_hat=bh,
                    n_actions=m, model="per_action")
 
     @classmethod
     def aggregated(cls, gamma_star, gamma_hat=None, n_actions=None):
-        """The aggregated model of eq. (10), with ``beta = 1 - gamma``."""
-        gs = np.asarray(gamma_star, dtype=float)
-        gh = gs if gamma_hat is None else np.asarray(gamma_hat, dtype=float)
-        return cls(gamma_star=_scalar_or(gs), beta_star=_scalar_or(1 - gs), gamma_hat=_scalar_or(gh),
-                   beta_hat=_scalar_or(1 - gh), n_actions=n_actions, model="aggregated")
+        """The aggregated model of eq. (10), with ``beta = 1 - gamma``.
+
+        ``gamma_star`` and ``gamma_hat`` are probabilities (scalars or arrays of shape (N,));
+        ``n_actions``, when given, an integer ``>= 1``.
+        """
+        owner = "NoiseModel.aggregated"
+        if n_actions is not None:
+            _check_n_actions(n_actions, "aggregated", owner)
+        gs = _as_probability(gamma_star, "gamma_star", owner)
+        gh = gs if gamma_hat is None else _as_probability(gamma_hat, "gamma_hat", owner)
+        return cls(gamma_star=gs, beta_star=_scalar_or(1 - np.asarray(gs)), gamma_hat=gh,
+                   beta_hat=_scalar_or(1 - np.asarray(gh)), n_actions=n_actions, model="aggregated")
 
     @property
     def alpha(self):
@@ -213,6 +227,23 @@ class NoiseModel:
         if n_opt == mask.size:
             return np.full(mask.size, 1.0 / mask.size)
         return np.where(mask, gamma_star / n_opt, beta_star / (mask.size - n_opt))
+
+
+def _check_n_actions(n_actions, model, owner):
+    """``m = |A|`` as an int: at least 2 for the per-action model (eq. 2 needs a wrong action), 1 otherwise."""
+    low = 2 if model == "per_action" else 1
+    if isinstance(n_actions, bool) or not isinstance(n_actions, numbers.Integral) or n_actions < low:
+        fail("n_actions", owner, f"be an integer >= {low} for the {model} model", repr(n_actions))
+    return int(n_actions)
+
+
+def _per_action_beta(value, name, m, owner):
+    b = _as_probability(value, name, owner)
+    top = 1 / (m - 1)
+    if np.any(np.asarray(b) > top):
+        fail(name, owner, f"lie in [0, 1/(n_actions - 1)] = [0, {top:.6g}] with n_actions = {m}, so that "
+             f"gamma = 1 - (n_actions - 1) * {name} >= 0", repr(float(np.max(b))))
+    return b
 
 
 def _describe(a):

@@ -6,7 +6,7 @@ from statistics import NormalDist
 
 import numpy as np
 
-from ._validation import check_array, check_scalar, fail
+from ._validation import check_array, check_finite, check_scalar, fail
 
 __all__ = ["wilson_interval", "Summary", "summarize"]
 
@@ -48,6 +48,7 @@ def wilson_interval(successes, n, confidence=0.95):
     confidence = check_scalar(confidence, "confidence", owner, low=0.0, high=1.0, low_inclusive=False,
                               high_inclusive=False)
     s = check_array(successes, "successes", owner)
+    check_finite(s, "successes", owner)
     if ((s < 0) | (s > n)).any():
         fail("successes", owner, f"lie in [0, n = {n}]", repr(float(s[(s < 0) | (s > n)][0])))
     z = NormalDist().inv_cdf(0.5 + confidence / 2.0)
@@ -93,11 +94,30 @@ class Summary:
 
 
 def summarize(map_correct, accuracy, value_loss, confidence=0.95):
-    """Summarise per-trial curves, each of shape (n_trials, S + 1), into a :class:`Summary`."""
-    map_correct = np.asarray(map_correct, dtype=bool)
+    """Summarise per-trial curves into a :class:`Summary`.
+
+    Parameters
+    ----------
+    map_correct : array_like of bool, shape (n_trials, S + 1)
+        Whether each trial's MAP hypothesis is ``h*`` at each step; ``n_trials >= 1``.
+    accuracy, value_loss : array_like of float, shape (n_trials, S + 1)
+        Each trial's policy accuracy and value loss at each step, finite.
+    confidence : float, default 0.95
+        Of the Wilson intervals.
+
+    Returns
+    -------
+    Summary
+    """
+    owner = "summarize"
+    map_correct = check_array(map_correct, "map_correct", owner, ndim=2, dtype=bool)
+    if map_correct.shape[0] == 0:
+        fail("map_correct", owner, "hold at least one trial (a row)", f"shape {map_correct.shape}")
+    accuracy, value_loss = (check_finite(check_array(a, name, owner, shape=map_correct.shape), name, owner)
+                            for a, name in ((accuracy, "accuracy"), (value_loss, "value_loss")))
     n = map_correct.shape[0]
     errors = (~map_correct).sum(axis=0)
     low, high = wilson_interval(errors, n, confidence)
     return Summary(n_trials=n, steps=np.arange(map_correct.shape[1]), error_rate=errors / n, error_low=low,
-                   error_high=high, accuracy=np.asarray(accuracy, dtype=float).mean(axis=0),
-                   value_loss=np.asarray(value_loss, dtype=float).mean(axis=0), confidence=confidence)
+                   error_high=high, accuracy=accuracy.mean(axis=0), value_loss=value_loss.mean(axis=0),
+                   confidence=float(confidence))

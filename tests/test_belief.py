@@ -152,7 +152,7 @@ BAD = [
     ("reward-value-nan", lambda: Belief(_HS, rewards=np.zeros((2, 2))).update_reward(0, np.nan, 1.0),
      "'value' parameter of Belief.update_reward must be finite"),
     ("batch-wrong-length", lambda: Beliefs.from_prior(_HS, 2).update([0], [0], _NOISE),
-     "'cells' parameter of Beliefs.update must be 2 integer"),
+     r"'cells' parameter of Beliefs.update must be a 1-D array of integers of length 2; got an array of shape \(1,\)"),
 ]
 
 

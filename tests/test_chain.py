@@ -43,7 +43,7 @@ def test_true_boundary_is_drawn_from_the_rng():
 @pytest.mark.parametrize("kwargs, pattern", [
     ({"n_states": 2}, r"'n_states'.*3 <= n_states; got 2"),
     ({"n_states": 8, "true_boundary": 8}, r"'true_boundary'.*1 <= true_boundary <= 7; got 8"),
-    ({"n_states": 8, "beta_star": 1.5}, r"'gamma_star'.*lie in \[0, 1\]; got -0.5"),
+    ({"n_states": 8, "beta_star": 1.5}, r"'beta_star'.*lie in \[0, 1\]; got 1.5"),
 ], ids=["too-short", "boundary-out-of-range", "noise-not-probability"])
 def test_bad_input(kwargs, pattern):
     with pytest.raises(InvalidInputError, match=pattern):

@@ -17,7 +17,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._validation import fail
+from .._rng import as_generator, check_generators
+from .._validation import check_choice, fail
 from ..belief import Belief, Beliefs
 
 __all__ = ["QueryStrategy", "Queries", "Query", "STOP", "TIE_RULES", "choose", "uniforms", "tied_choice"]
@@ -26,6 +27,7 @@ STOP = -1
 """The index a strategy returns for a row it has stopped (Algorithm 3's stopping rule)."""
 
 TIE_RULES = ("random", "first")
+_DTYPES = (np.float32, np.float64)
 """How a strategy picks among tied candidates: uniformly at random, or the lowest index."""
 
 
@@ -96,15 +98,14 @@ class QueryStrategy(abc.ABC):
         """
         if not isinstance(belief, Belief):
             fail("belief", f"{self.name}.select", "be a Belief", f"an object of type {type(belief).__name__}")
-        q = self.select_batch(belief.batch, [np.random.default_rng(rng)])
+        q = self.select_batch(belief.batch, [as_generator(rng, f"{self.name}.select")])
         return Query(int(q.index[0]), bool(q.reward[0]))
 
     def _check_batch(self, beliefs, rngs):
         owner = f"{self.name}.select_batch"
         if not isinstance(beliefs, Beliefs):
             fail("beliefs", owner, "be a Beliefs batch", f"an object of type {type(beliefs).__name__}")
-        if len(rngs) != beliefs.n_trials:
-            fail("rngs", owner, f"hold one generator per row ({beliefs.n_trials})", f"{len(rngs)} generators")
+        check_generators(rngs, owner, beliefs.n_trials)
 
 
 def uniforms(rngs, n):
@@ -132,7 +133,16 @@ def tied_choice(mask, u, tie):
     return choose(mask, u) if tie == "random" else np.argmax(mask, axis=1)
 
 
+def check_dtype(dtype, owner, name="dtype"):
+    """Validate the float type strategies compute their scores in: float32 or float64."""
+    if not (isinstance(dtype, (type, np.dtype, str)) and dtype in _DTYPES or _is_float_name(dtype)):
+        fail(name, owner, "be numpy.float32 or numpy.float64", repr(dtype))
+
+
+def _is_float_name(dtype):
+    return isinstance(dtype, str) and dtype in ("float32", "float64")
+
+
 def check_tie(tie, owner, name="tie"):
     """Validate a tie rule (one of :data:`TIE_RULES`)."""
-    if tie not in TIE_RULES:
-        fail(name, owner, f"be one of {TIE_RULES}", repr(tie))
+    check_choice(tie, name, owner, TIE_RULES)

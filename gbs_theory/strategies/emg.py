@@ -84,6 +84,10 @@ class EMG(QueryStrategy):
     atol: float = TIE_ATOL
 
     def __post_init__(self):
+        if self.mdp is not None and not isinstance(self.mdp, FiniteMDP):
+            fail("mdp", "EMG", "be a FiniteMDP", f"an object of type {type(self.mdp).__name__}")
+        if self.noise is not None and not isinstance(self.noise, NoiseModel):
+            fail("noise", "EMG", "be a NoiseModel", f"an object of type {type(self.noise).__name__}")
         if self.rewards is not None and (self.mdp is None or np.shape(self.rewards)[1:] != (
                 self.mdp.n_states, self.mdp.n_actions)):
             fail("rewards", "EMG", "have shape (K, X, A) for the given mdp (see hypothesis_rewards)",

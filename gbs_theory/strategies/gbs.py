@@ -14,14 +14,15 @@ The update (eq. 6 or eq. 10) is the learner's noise model's, not the strategy's:
 Algorithm 3 with an aggregated :class:`~gbs_theory.noise.NoiseModel` (eq. 10).
 """
 
+import numbers
 import weakref
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_scalar, fail
+from .._validation import check_choice, check_scalar, fail
 from ..belief import TIE_ATOL, predicted_actions, weighted_prediction
-from .base import STOP, Queries, QueryStrategy, check_tie, tied_choice, uniforms
+from .base import STOP, Queries, QueryStrategy, check_dtype, check_tie, tied_choice, uniforms
 
 __all__ = ["GBS", "argmin_cells", "one_neighbour_pairs"]
 
@@ -117,16 +118,16 @@ class GBS(QueryStrategy):
 
     def __post_init__(self):
         owner = "GBS"
-        if self.version not in (1, 2, 3) or isinstance(self.version, bool):
+        if check_scalar(self.version, "version", owner, kind=numbers.Integral) not in (1, 2, 3):
             fail("version", owner, "be 1, 2 or 3", repr(self.version))
-        if self.threshold not in _THRESHOLDS:
-            fail("threshold", owner, f"be one of {_THRESHOLDS}", repr(self.threshold))
+        check_choice(self.threshold, "threshold", owner, _THRESHOLDS)
         check_tie(self.pair_rule, owner, "pair_rule")
         check_tie(self.tie, owner)
         if self.c_star is not None:
             check_scalar(self.c_star, "c_star", owner, low=-1.0, high=1.0)
         check_scalar(self.c_hat, "c_hat", owner, low=-1.0, high=1.0, high_inclusive=False)
         check_scalar(self.atol, "atol", owner, low=0.0)
+        check_dtype(self.dtype, owner)
 
     @property
     def name(self):

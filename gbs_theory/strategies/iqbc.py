@@ -35,9 +35,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_scalar, fail
+from .._validation import check_choice, check_scalar
 from ..belief import TIE_ATOL, action_mass
-from .base import Queries, QueryStrategy, check_tie, tied_choice, uniforms
+from .base import Queries, QueryStrategy, check_dtype, check_tie, tied_choice, uniforms
 
 __all__ = ["IQBC", "vote_entropy"]
 
@@ -93,13 +93,12 @@ class IQBC(QueryStrategy):
 
     def __post_init__(self):
         owner = "IQBC"
-        if self.committee not in _COMMITTEES:
-            fail("committee", owner, f"be one of {_COMMITTEES}", repr(self.committee))
+        check_choice(self.committee, "committee", owner, _COMMITTEES)
         check_scalar(self.committee_size, "committee_size", owner, kind=numbers.Integral, low=1)
-        if self.votes not in _VOTES:
-            fail("votes", owner, f"be one of {_VOTES}", repr(self.votes))
+        check_choice(self.votes, "votes", owner, _VOTES)
         check_tie(self.tie, owner)
         check_scalar(self.atol, "atol", owner, low=0.0)
+        check_dtype(self.dtype, owner)
 
     @property
     def name(self):

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import fail
+from .._validation import check_choice
 from .base import Queries, QueryStrategy, uniforms
 
 __all__ = ["RandomQueries"]
@@ -34,10 +34,8 @@ class RandomQueries(QueryStrategy):
     n_uniforms = 2
 
     def __post_init__(self):
-        if self.feedback not in _FEEDBACK:
-            fail("feedback", "RandomQueries", f"be one of {_FEEDBACK}", repr(self.feedback))
-        if self.over not in _OVER:
-            fail("over", "RandomQueries", f"be one of {_OVER}", repr(self.over))
+        check_choice(self.feedback, "feedback", "RandomQueries", _FEEDBACK)
+        check_choice(self.over, "over", "RandomQueries", _OVER)
 
     @property
     def name(self):

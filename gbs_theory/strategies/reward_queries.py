@@ -59,9 +59,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_scalar, fail
+from .._validation import check_choice, check_scalar, fail
 from ..belief import TIE_ATOL, weighted_prediction
-from .base import Queries, QueryStrategy, check_tie, tied_choice, uniforms
+from .base import Queries, QueryStrategy, check_dtype, check_tie, tied_choice, uniforms
 from .gbs import argmin_cells
 
 __all__ = ["RewardQueries", "answer_information", "group_separation", "optimal_set_patterns"]
@@ -201,11 +201,11 @@ class RewardQueries(QueryStrategy):
 
     def __post_init__(self):
         owner = "RewardQueries"
-        if self.criterion not in _CRITERIA:
-            fail("criterion", owner, f"be one of {_CRITERIA}", repr(self.criterion))
+        check_choice(self.criterion, "criterion", owner, _CRITERIA)
         check_scalar(self.sigma_hat, "sigma_hat", owner, low=0.0, low_inclusive=False)
         check_tie(self.tie, owner)
         check_scalar(self.atol, "atol", owner, low=0.0)
+        check_dtype(self.dtype, owner)
 
     @property
     def name(self):
