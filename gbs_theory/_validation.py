@@ -97,7 +97,9 @@ def _ragged_summary(x):
 def check_choice(x, name, owner, choices):
     """Validate that ``x`` is one of the strings ``choices`` and return it."""
     if not isinstance(x, str) or x not in choices:
-        fail(name, owner, f"be one of {tuple(choices)}", _summary_safe(x))
+        text = repr(x)
+        fail(name, owner, f"be one of {tuple(choices)}",
+             text if len(text) <= 80 else f"an object of type {type(x).__name__}")
     return x
 
 

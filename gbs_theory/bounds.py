@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validation import check_array, check_scalar, fail
+from ._validation import check_array, check_choice, check_scalar, fail
 from .errors import AssumptionViolationError, AssumptionWarning
 from .noise import NoiseModel
 
@@ -217,8 +217,7 @@ def rate_lambda(eps, c_star, statement="theorem2"):
         beta*`` somewhere, claim 4, or ``betahat >= 1/m``, claim 3; ``c* = 1``, claim 9).
     """
     owner = "rate_lambda"
-    if statement not in _STATEMENTS:
-        fail("statement", owner, f"be one of {_STATEMENTS}", repr(statement))
+    check_choice(statement, "statement", owner, _STATEMENTS)
     e = check_array(eps, "eps", owner, ndim=(0, 1))
     if e.size == 0 or np.isnan(e).any() or (e > 1).any():
         fail("eps", owner, "be non-empty, with values <= 1 (eq. 9 cannot exceed 1)", f"{e!r}")

@@ -109,13 +109,13 @@ class NoisyExpert:
         return self.true_reward[states] + np.sqrt(self.sigma / 2.0) * z
 
     def answer_action(self, cell, rng):
-        """One noisy action at ``cell``, drawn from ``rng`` (a seed or generator, see :func:`~gbs_theory._rng.as_generator`)."""
+        """One noisy action at ``cell``, drawn from ``rng`` (a seed or a generator, as numpy reads them)."""
         owner = "NoisyExpert.answer_action"
         cell = check_index(cell, "cell", owner, self.hs.n_cells)
         return int(self.answer_actions([cell], [as_generator(rng, owner)])[0])
 
     def answer_reward(self, state, rng):
-        """One noisy reward at ``state`` (eq. 11), drawn from ``rng``."""
+        """One noisy reward at ``state`` (eq. 11), drawn from ``rng`` (a seed or a generator)."""
         owner = "NoisyExpert.answer_reward"
         state = check_index(state, "state", owner, self.hs.n_states)
         return float(self.answer_rewards([state], [as_generator(rng, owner)])[0])

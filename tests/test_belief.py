@@ -152,7 +152,32 @@ BAD = [
     ("reward-value-nan", lambda: Belief(_HS, rewards=np.zeros((2, 2))).update_reward(0, np.nan, 1.0),
      "'value' parameter of Belief.update_reward must be finite"),
     ("batch-wrong-length", lambda: Beliefs.from_prior(_HS, 2).update([0], [0], _NOISE),
-     r"'cells' parameter of Beliefs.update must be a 1-D array of integers of length 2; got an array of shape \(1,\)"),
+     r"'cells' parameter of Beliefs.update must be a 1-D array of integers of length 2; got an array of shape "
+     r"\(1,\)"),
+    ("batch-bool-actions", lambda: Beliefs.from_prior(_HS, 1).update([0], [True], _NOISE),
+     r"^The 'actions' parameter of Beliefs.update must be a 1-D array of integers of length 1; got an array of "
+     r"shape \(1,\) and dtype bool instead.$"),
+    ("batch-action-out-of-range", lambda: Beliefs.from_prior(_HS, 2).update([0, 1], [0, 5], _NOISE),
+     r"^The 'actions' parameter of Beliefs.update must lie in range\(0, 2\); got 5 at index 1 instead.$"),
+    ("probabilities-strings", lambda: Belief(_HS, ["0.5", "0.5"]),
+     r"^The 'probabilities' parameter of Belief must hold real numbers; got an array of dtype <U3 instead.$"),
+    ("rewards-strings", lambda: Belief(_HS, rewards=[["0", "1"], ["1", "0"]]),
+     r"'rewards' parameter of Belief must hold real numbers"),
+    ("reward-value-string", lambda: Belief(_HS, rewards=np.zeros((2, 2))).update_reward(0, "1.0", 1.0),
+     r"^The 'value' parameter of Belief.update_reward must be a real number; got '1.0' instead.$"),
+    ("from-prior-float-trials", lambda: Beliefs.from_prior(_HS, 2.0),
+     r"^The 'n_trials' parameter of Beliefs.from_prior must be a integer; got 2.0 instead.$"),
+    ("from-prior-bool-trials", lambda: Beliefs.from_prior(_HS, True), r"'n_trials'.*must be a integer; got True"),
+    ("from-prior-not-a-space", lambda: Beliefs.from_prior("H", 2), r"'hs' parameter of Beliefs.from_prior"),
+    ("beliefs-not-a-space", lambda: Beliefs("H", np.zeros((1, 2))),
+     r"^The 'hs' parameter of Beliefs must be a HypothesisSpace; got an object of type str instead.$"),
+    ("beliefs-wrong-columns", lambda: Beliefs(_HS, np.zeros((1, 3))),
+     r"^The 'log_probabilities' parameter of Beliefs must have shape \(any, 2\); got shape \(1, 3\) instead.$"),
+    ("beliefs-nan", lambda: Beliefs(_HS, np.array([[np.nan, 0.0]])),
+     r"^The 'log_probabilities' parameter of Beliefs must hold log-probabilities \(finite or -inf, never NaN or "
+     r"\+inf\); got nan instead.$"),
+    ("beliefs-rewards-shape", lambda: Beliefs(_HS, np.log([[0.5, 0.5]]), np.zeros((2, 3))),
+     r"'rewards' parameter of Beliefs must have shape \(2, 2\)"),
 ]
 
 

@@ -11,7 +11,7 @@ from gbs_theory.experiment import learner_policies, policy_metrics, run_experime
 from gbs_theory.noise import NoiseModel
 from gbs_theory.problem import make_problem
 from gbs_theory.strategies import EMG, GBS, IQBC, RandomQueries, RewardQueries
-from gbs_theory.summary import wilson_interval
+from gbs_theory.summary import summarize, wilson_interval
 
 CHAIN = chain_world(12, true_boundary=5, beta_star=0.2)
 STRATEGIES = [GBS(version=1), GBS(version=3), IQBC(), RandomQueries(), EMG()]
@@ -163,6 +163,35 @@ BAD = [
      "state rewards"),
     ("wilson-n", lambda: wilson_interval(1, 0), "'n' parameter of wilson_interval"),
     ("wilson-successes", lambda: wilson_interval(11, 10), "'successes' parameter of wilson_interval"),
+    ("wilson-successes-nan", lambda: wilson_interval([np.nan], 10),
+     r"^The 'successes' parameter of wilson_interval must contain only finite values \(no NaN or inf\)"),
+    ("wilson-successes-strings", lambda: wilson_interval(["3"], 10),
+     r"^The 'successes' parameter of wilson_interval must hold real numbers; got an array of dtype <U1 instead.$"),
+    ("wilson-n-float", lambda: wilson_interval(1, 10.0), r"'n' parameter of wilson_interval must be a integer"),
+    ("summarize-ragged", lambda: summarize([[True], [True, False]], [[1], [1]], [[0.0], [0.0]]),
+     r"^The 'map_correct' parameter of summarize must be a regular array"),
+    ("summarize-not-bool", lambda: summarize([[1, 0]], [[1, 1]], [[0.0, 0.0]]),
+     r"^The 'map_correct' parameter of summarize must hold booleans; got an array of dtype int64 instead.$"),
+    ("summarize-no-trials", lambda: summarize(np.zeros((0, 3), dtype=bool), np.zeros((0, 3)), np.zeros((0, 3))),
+     r"'map_correct' parameter of summarize must hold at least one trial"),
+    ("summarize-shapes", lambda: summarize([[True, False]], [[1.0]], [[0.0, 0.0]]),
+     r"^The 'accuracy' parameter of summarize must have shape \(1, 2\); got shape \(1, 1\) instead.$"),
+    ("summarize-nan", lambda: summarize([[True]], [[1.0]], [[np.nan]]),
+     r"'value_loss' parameter of summarize must contain only finite values"),
+    ("integer-name", lambda: run_experiment(CHAIN, {1: GBS()}),
+     r"^The 'strategies' parameter of run_experiment must be named by non-empty strings \(the keys of a dict\); "
+     r"got 1 instead.$"),
+    ("empty-name", lambda: run_experiment(CHAIN, {"": GBS()}), r"'strategies'.*non-empty strings .*; got '' instead"),
+    ("float-trials", lambda: run_experiment(CHAIN, GBS(), n_trials=2.0), r"'n_trials'.*must be a integer; got 2.0"),
+    ("bool-seed", lambda: run_experiment(CHAIN, GBS(), seed=True), r"'seed'.*must be a integer; got True"),
+    ("nan-sigma", lambda: run_experiment(_goal_chain(), RewardQueries(), sigma=float("nan")),
+     r"'sigma' parameter of run_experiment must be finite; got nan"),
+    ("directory-not-a-path", lambda: run_experiment(CHAIN, GBS(), directory=3),
+     r"^The 'directory' parameter of run_experiment must be a path \(str or os.PathLike\) or None; got an object "
+     r"of type int instead.$"),
+    ("colliding-folders", lambda: run_experiment(CHAIN, {"GBS v1": GBS(), "GBS_v1": GBS()}, directory="unused"),
+     r"'strategies' parameter of run_experiment must have names that stay distinct as folder names .*; got "
+     r"'GBS v1' and 'GBS_v1' instead."),
 ]
 
 

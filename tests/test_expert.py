@@ -58,6 +58,7 @@ def test_batch_and_single_answers_share_streams(seed):
 
 
 _P = chain_world(6, true_boundary=3)
+_REWARDED = NoisyExpert(_P.hypotheses, 0, _P.noise, true_reward=np.zeros(6), sigma=0.1)
 BAD = [
     ("hypothesis-out-of-range", lambda: NoisyExpert(_P.hypotheses, 5, _P.noise),
      "'true_hypothesis' parameter of NoisyExpert"),
@@ -70,6 +71,27 @@ BAD = [
     ("cell-out-of-range", lambda: NoisyExpert.from_problem(_P).answer_action(6, 0), "'cell' parameter"),
     ("several-optimal-per-action", lambda: NoisyExpert(HypothesisSpace.from_optimal_sets(
         np.ones((1, 1, 2), dtype=bool)), 0, NoiseModel.per_action(0.1, 2)), "Assumption 1"),
+    ("reward-nan", lambda: NoisyExpert(_P.hypotheses, 0, _P.noise, true_reward=[np.nan] * 6, sigma=0.1),
+     "^The 'true_reward' parameter of NoisyExpert must contain only finite values \\(no NaN or inf\\); got nan at "
+     "index \\(0,\\) \\(6 non-finite entries\\) instead.$"),
+    ("reward-strings", lambda: NoisyExpert(_P.hypotheses, 0, _P.noise, true_reward=["0"] * 6, sigma=0.1),
+     "'true_reward' parameter of NoisyExpert must hold real numbers"),
+    ("batch-cell-out-of-range", lambda: NoisyExpert.from_problem(_P).answer_actions([9], [np.random.default_rng()]),
+     "^The 'cells' parameter of NoisyExpert.answer_actions must lie in range\\(0, 6\\); got 9 at index 0 instead.$"),
+    ("batch-float-cells", lambda: NoisyExpert.from_problem(_P).answer_actions([0.5], [np.random.default_rng()]),
+     "^The 'cells' parameter of NoisyExpert.answer_actions must be a 1-D array of integers; got an array of shape "
+     "\\(1,\\) and dtype float64 instead.$"),
+    ("batch-rngs-length", lambda: NoisyExpert.from_problem(_P).answer_actions([0, 1], [np.random.default_rng()]),
+     "^The 'rngs' parameter of NoisyExpert.answer_actions must hold one generator per row \\(2\\); got 1 "
+     "generators instead.$"),
+    ("batch-states-out-of-range", lambda: _REWARDED.answer_rewards([6], [np.random.default_rng()]),
+     "'states' parameter of NoisyExpert.answer_rewards must lie in range\\(0, 6\\)"),
+    *[(f"{method}-rng-{label}", lambda method=method, rng=rng: getattr(_REWARDED, method)(0, rng),
+       f"^The 'rng' parameter of NoisyExpert.{method} must be None, a non-negative integer seed, a sequence of them, "
+       f"or a numpy.random SeedSequence, BitGenerator or Generator; got {shown} instead.$")
+      for method in ("answer_action", "answer_reward")
+      for label, rng, shown in (("string", "abc", "'abc'"), ("float", 1.5, "1.5"), ("negative", -1, "-1"),
+                                ("bool", True, "True"))],
 ]
 
 

@@ -115,7 +115,8 @@ BAD = [
     ("empty-set", lambda: HypothesisSpace.from_optimal_sets(np.zeros((1, 2, 2), dtype=bool)),
      r"'sets'.*at least one optimal action.*\(k=0, x=0\)"),
     ("not-bool", lambda: HypothesisSpace.from_optimal_sets(np.ones((1, 2, 2))), r"'sets'.*boolean.*float64"),
-    ("bad-sign", lambda: HypothesisSpace.from_signs(np.array([[[1, 0]]])), r"'signs'.*-1 and \+1.*0 at index \(0, 0, 1\)"),
+    ("bad-sign", lambda: HypothesisSpace.from_signs(np.array([[[1, 0]]])),
+     r"'signs'.*-1 and \+1.*0 at index \(0, 0, 1\)"),
     ("rank", lambda: HypothesisSpace.from_signs(np.array([[1, -1]])), r"'signs'.*\(K, X, A\)"),
     ("no-hypothesis", lambda: HypothesisSpace.from_signs(np.zeros((0, 2, 2))), r"'signs'.*K, X, A >= 1"),
     ("prior-length", lambda: HypothesisSpace.from_signs(np.array([[[1, -1]]]), prior=[0.5, 0.5]),
@@ -126,6 +127,28 @@ BAD = [
      r"'prior'.*non-negative.*-0.5 at index 1"),
     ("prior-nan", lambda: HypothesisSpace.from_signs(np.array([[[1, -1]], [[-1, 1]]]), prior=[np.nan, 1.0]),
      r"'prior'.*finite"),
+    ("signs-ragged", lambda: HypothesisSpace.from_signs([[[1, -1]], [[1]]]),
+     r"^The 'signs' parameter of HypothesisSpace.from_signs must be a regular array \(nested sequences of equal "
+     r"lengths\); got a ragged sequence \(sub-sequences of unequal lengths\) instead.$"),
+    ("sets-ragged", lambda: HypothesisSpace.from_optimal_sets([[[True, False], [True, True]], [[True, False]]]),
+     r"^The 'sets' parameter of HypothesisSpace.from_optimal_sets must be a regular array \(nested sequences of "
+     r"equal lengths\); got a ragged sequence \(sub-sequences of lengths \[1, 2\]\) instead.$"),
+    ("signs-object", lambda: HypothesisSpace.from_signs(np.array([[[1, -1]]], dtype=object)),
+     r"^The 'signs' parameter of HypothesisSpace.from_signs must hold real numbers; got an array of dtype object "
+     r"instead.$"),
+    ("signs-complex", lambda: HypothesisSpace.from_signs(np.array([[[1 + 0j, -1]]])),
+     r"'signs' parameter of HypothesisSpace.from_signs must hold real numbers; got an array of dtype complex128"),
+    ("signs-bool", lambda: HypothesisSpace.from_signs(np.array([[[True, False]]])),
+     r"'signs'.*must hold real numbers; got an array of dtype bool"),
+    ("signs-strings", lambda: HypothesisSpace.from_signs([[["1", "-1"]]]), r"'signs'.*real numbers.*dtype <U2"),
+    ("sets-object", lambda: HypothesisSpace.from_optimal_sets(np.array([[[True, False]]], dtype=object)),
+     r"'sets'.*boolean array; got dtype object"),
+    ("prior-strings", lambda: HypothesisSpace.from_signs([[[1, -1]], [[-1, 1]]], prior=["0.5", "0.5"]),
+     r"^The 'prior' parameter of HypothesisSpace.from_signs must hold real numbers; got an array of dtype <U3 "
+     r"instead.$"),
+    ("prior-bool", lambda: HypothesisSpace.from_signs([[[1, -1]]], prior=[True]), r"'prior'.*real numbers.*bool"),
+    ("with-prior-strings", lambda: HypothesisSpace.from_signs([[[1, -1]]]).with_prior(["1.0"]),
+     r"'prior' parameter of HypothesisSpace.with_prior must hold real numbers"),
 ]
 
 

@@ -89,6 +89,57 @@ BAD = [
      InvalidInputError, "must contain at least one optimal action; got an all-false mask instead."),
     ("several optimal, eq. (2)", lambda: _per_cell().answer_probabilities(np.array([True, True]), cell=0),
      AssumptionViolationError, "needs one optimal action (Assumption 1); got 2 optimal actions"),
+    ("per_action beta too large for m", lambda: NoiseModel.per_action(0.3, 5),
+     InvalidInputError, "The 'beta_star' parameter of NoiseModel.per_action must lie in [0, 1/(n_actions - 1)] = "
+     "[0, 0.25] with n_actions = 5, so that gamma = 1 - (n_actions - 1) * beta_star >= 0; got 0.3 instead."),
+    ("per_action beta_hat too large", lambda: NoiseModel.per_action(0.1, 3, beta_hat=0.6),
+     InvalidInputError, "The 'beta_hat' parameter of NoiseModel.per_action must lie in [0, 1/(n_actions - 1)] = "
+     "[0, 0.5] with n_actions = 3"),
+    ("per_action beta above 1", lambda: NoiseModel.per_action(1.5, 2),
+     InvalidInputError, "The 'beta_star' parameter of NoiseModel.per_action must lie in [0, 1]; got 1.5 instead."),
+    ("per_action n_actions string", lambda: NoiseModel.per_action(0.1, "2"),
+     InvalidInputError, "The 'n_actions' parameter of NoiseModel.per_action must be an integer >= 2 for the "
+     "per_action model; got '2' instead."),
+    ("per_action n_actions None", lambda: NoiseModel.per_action(0.1, None),
+     InvalidInputError, "The 'n_actions' parameter of NoiseModel.per_action must be an integer >= 2"),
+    ("per_action n_actions 2.0", lambda: NoiseModel.per_action(0.1, 2.0),
+     InvalidInputError, "The 'n_actions' parameter of NoiseModel.per_action must be an integer >= 2 for the "
+     "per_action model; got 2.0 instead."),
+    ("per_action n_actions True", lambda: NoiseModel.per_action(0.1, True),
+     InvalidInputError, "The 'n_actions' parameter of NoiseModel.per_action must be an integer >= 2 for the "
+     "per_action model; got True instead."),
+    ("n_actions 2.0", lambda: NoiseModel(0.9, 0.1, n_actions=2.0),
+     InvalidInputError, "The 'n_actions' parameter of NoiseModel must be an integer >= 2 for the per_action model; "
+     "got 2.0 instead."),
+    ("aggregated n_actions 1.5", lambda: NoiseModel.aggregated(0.9, n_actions=1.5),
+     InvalidInputError, "The 'n_actions' parameter of NoiseModel.aggregated must be an integer >= 1 for the "
+     "aggregated model; got 1.5 instead."),
+    ("aggregated n_actions True", lambda: NoiseModel.aggregated(0.9, n_actions=True),
+     InvalidInputError, "The 'n_actions' parameter of NoiseModel.aggregated must be an integer >= 1"),
+    ("numeric string", lambda: NoiseModel("0.9", "0.1", n_actions=2),
+     InvalidInputError, "The 'gamma_star' parameter of NoiseModel must hold real numbers; got '0.9' instead."),
+    ("per_action numeric string", lambda: NoiseModel.per_action("0.1", 2),
+     InvalidInputError, "The 'beta_star' parameter of NoiseModel.per_action must hold real numbers; got '0.1' "
+     "instead."),
+    ("per_action beta_hat numeric string", lambda: NoiseModel.per_action(0.1, 2, beta_hat="0.2"),
+     InvalidInputError, "The 'beta_hat' parameter of NoiseModel.per_action must hold real numbers; got '0.2'"),
+    ("aggregated numeric string", lambda: NoiseModel.aggregated("0.9"),
+     InvalidInputError, "The 'gamma_star' parameter of NoiseModel.aggregated must hold real numbers; got '0.9'"),
+    ("per-cell strings", lambda: NoiseModel.per_action(["0.1", "0.2"], 2),
+     InvalidInputError, "The 'beta_star' parameter of NoiseModel.per_action must hold real numbers; got an array "
+     "of dtype <U3 instead."),
+    ("bool probability", lambda: NoiseModel(True, False, n_actions=2),
+     InvalidInputError, "The 'gamma_star' parameter of NoiseModel must hold real numbers; got True instead."),
+    ("empty per-cell", lambda: NoiseModel.per_action([], 2),
+     InvalidInputError, "The 'beta_star' parameter of NoiseModel.per_action must be a probability or a non-empty "
+     "array of them, one per cell; got an empty array instead."),
+    ("atol nan", lambda: NoiseModel(0.9, 0.1, n_actions=2, atol=float("nan")),
+     InvalidInputError, "The 'atol' parameter of NoiseModel must be finite; got nan instead."),
+    ("atol negative", lambda: NoiseModel(0.9, 0.1, n_actions=2, atol=-1.0),
+     InvalidInputError, "The 'atol' parameter of NoiseModel must satisfy 0.0 <= atol; got -1.0 instead."),
+    ("model not a string", lambda: NoiseModel(0.9, 0.1, n_actions=2, model=["per_action"]),
+     InvalidInputError, "The 'model' parameter of NoiseModel must be one of ('per_action', 'aggregated'); got "
+     "['per_action'] instead."),
 ]
 
 

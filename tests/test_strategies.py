@@ -275,6 +275,33 @@ BAD = [
     ("emg-unbound", lambda: EMG().select(_B, 0), "EMG\\(\\).bind"),
     ("not-a-belief", lambda: GBS().select(np.ones(4), 0), "'belief' parameter of GBS-v1.select"),
     ("rngs-length", lambda: GBS().select_batch(_B.batch, []), "'rngs' parameter"),
+    ("gbs-version-float", lambda: GBS(version=1.0), "^The 'version' parameter of GBS must be a integer; got 1.0 "
+                                                    "instead.$"),
+    ("gbs-version-bool", lambda: GBS(version=True), "^The 'version' parameter of GBS must be a integer; got True"),
+    ("gbs-threshold-list", lambda: GBS(threshold=["c_t"]), "^The 'threshold' parameter of GBS must be one of "
+                                                           "\\('c_t', 'c_star'\\); got \\['c_t'\\] instead.$"),
+    ("gbs-dtype", lambda: GBS(dtype=np.int64), "^The 'dtype' parameter of GBS must be numpy.float32 or "
+                                               "numpy.float64; got <class 'numpy.int64'> instead.$"),
+    ("iqbc-size-float", lambda: IQBC(committee_size=20.0), "'committee_size' parameter of IQBC must be a integer; "
+                                                           "got 20.0"),
+    ("iqbc-dtype", lambda: IQBC(dtype="float16"), "'dtype' parameter of IQBC must be numpy.float32 or"),
+    ("random-over", lambda: RandomQueries(over=None), "^The 'over' parameter of RandomQueries must be one of "
+                                                      "\\('states', 'cells'\\); got None instead.$"),
+    ("reward-dtype", lambda: RewardQueries(dtype=int), "'dtype' parameter of RewardQueries must be numpy.float32"),
+    ("emg-mdp", lambda: EMG(mdp="grid"), "^The 'mdp' parameter of EMG must be a FiniteMDP; got an object of type "
+                                         "str instead.$"),
+    ("emg-noise", lambda: EMG(noise=0.1), "^The 'noise' parameter of EMG must be a NoiseModel; got an object of "
+                                          "type float instead.$"),
+    ("rngs-not-generators", lambda: GBS().select_batch(_B.batch, [0]),
+     "^The 'rngs' parameter of GBS-v1.select_batch must hold numpy.random.Generator objects \\(build them with "
+     "numpy.random.default_rng\\); got an object of type int at index 0 instead.$"),
+    ("rngs-not-a-sequence", lambda: GBS().select_batch(_B.batch, np.random.default_rng(0)),
+     "'rngs' parameter of GBS-v1.select_batch must be a sequence of numpy.random.Generator objects"),
+    *[(f"select-rng-{label}", lambda rng=rng: GBS().select(_B, rng),
+       f"^The 'rng' parameter of GBS-v1.select must be None, a non-negative integer seed, a sequence of them, or a "
+       f"numpy.random SeedSequence, BitGenerator or Generator; got {shown} instead.$")
+      for label, rng, shown in (("string", "abc", "'abc'"), ("float", 1.5, "1.5"), ("negative", -1, "-1"),
+                                ("bool", True, "True"))],
 ]
 
 
