@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ._rng import spawn
-from ._validation import check_scalar, fail
+from ._validation import check_indices, check_scalar, fail
 from .belief import Beliefs
 from .expert import NoisyExpert
 from .hypotheses import HypothesisSpace
@@ -132,6 +132,8 @@ def learner_policies(hs):
     The learner acts on its MAP hypothesis ``hhat_t`` (the output of Algorithms 1-3); with
     several optimal actions it takes the first, a fixed documented rule.
     """
+    if not isinstance(hs, HypothesisSpace):
+        fail("hs", "learner_policies", "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
     return np.argmax(hs.signs > 0, axis=2)[:, hs.cell_of_state]
 
 
@@ -151,10 +153,12 @@ def policy_metrics(problem, hypotheses=None):
     value_loss : ndarray of float64, shape (J,)
         ``mean_x [V*(x) - V^{pi_k}(x)]`` under ``r*``.
     """
+    if not isinstance(problem, Problem):
+        fail("problem", "policy_metrics", "be a Problem", f"an object of type {type(problem).__name__}")
     hs, mdp = problem.hypotheses, problem.mdp
     policies = learner_policies(hs)
     if hypotheses is not None:
-        policies = policies[np.asarray(hypotheses, dtype=np.int64)]
+        policies = policies[check_indices(hypotheses, "hypotheses", "policy_metrics", hs.n_hypotheses)]
     optimal = problem.true_optimal_sets()
     accuracy = optimal[np.arange(hs.n_states)[None, :], policies].sum(axis=1)
     r_star = problem.true_reward[None]

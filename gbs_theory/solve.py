@@ -198,7 +198,7 @@ def bellman_residual(mdp, rewards, Q):
     ndarray of shape (K,)
     """
     R = as_state_action_rewards(mdp, rewards, owner="bellman_residual")
-    Q = check_array(Q, "Q", "bellman_residual", shape=R.shape)
+    Q = check_finite(check_array(Q, "Q", "bellman_residual", shape=R.shape), "Q", "bellman_residual")
     TQ = R + mdp.gamma * _expected_next(mdp, Q.max(axis=2))
     return np.abs(TQ - Q).reshape(Q.shape[0], -1).max(axis=1)
 

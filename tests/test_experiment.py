@@ -189,6 +189,13 @@ BAD = [
     ("directory-not-a-path", lambda: run_experiment(CHAIN, GBS(), directory=3),
      r"^The 'directory' parameter of run_experiment must be a path \(str or os.PathLike\) or None; got an object "
      r"of type int instead.$"),
+    ("metrics-float-hypotheses", lambda: policy_metrics(CHAIN, [0.5]),
+     r"^The 'hypotheses' parameter of policy_metrics must be a 1-D array of integers; got an array of shape \(1,\) "
+     r"and dtype float64 instead.$"),
+    ("metrics-hypothesis-out-of-range", lambda: policy_metrics(CHAIN, [0, 99]),
+     r"'hypotheses' parameter of policy_metrics must lie in range\(0, 11\); got 99 at index 1"),
+    ("metrics-not-a-problem", lambda: policy_metrics(CHAIN.hypotheses), r"'problem' parameter of policy_metrics"),
+    ("policies-not-a-space", lambda: learner_policies(CHAIN), r"'hs' parameter of learner_policies"),
     ("colliding-folders", lambda: run_experiment(CHAIN, {"GBS v1": GBS(), "GBS_v1": GBS()}, directory="unused"),
      r"'strategies' parameter of run_experiment must have names that stay distinct as folder names .*; got "
      r"'GBS v1' and 'GBS_v1' instead."),

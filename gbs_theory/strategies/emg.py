@@ -37,6 +37,7 @@ from .._validation import check_scalar, fail
 from ..belief import TIE_ATOL, distinct_rows, membership_matrix
 from ..mdp import FiniteMDP
 from ..noise import NoiseModel
+from ..problem import Problem
 from ..solve import as_state_action_rewards, policy_values, q_values
 from .base import Queries, QueryStrategy, check_tie, tied_choice, uniforms
 
@@ -50,6 +51,8 @@ def hypothesis_rewards(problem):
     posterior inside a merged group is still the prior's, and this mean is exactly the
     group's contribution to the posterior mean reward.
     """
+    if not isinstance(problem, Problem):
+        fail("problem", "hypothesis_rewards", "be a Problem", f"an object of type {type(problem).__name__}")
     R = as_state_action_rewards(problem.mdp, problem.rewards, owner="hypothesis_rewards")
     hs = problem.hypotheses
     w = problem.prior
