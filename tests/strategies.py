@@ -7,22 +7,28 @@ from hypothesis.extra import numpy as hnp
 from gbs_theory import FiniteMDP
 from gbs_theory.hypotheses import HypothesisSpace
 
-__all__ = ["stochastic_matrices", "finite_mdps", "deterministic_mdps", "sign_tables", "hypothesis_spaces",
-           "priors", "seeds"]
+__all__ = ["stochastic_matrices", "finite_mdps", "deterministic_mdps", "sign_tables", "one_neighborly_sign_tables",
+           "hypothesis_spaces", "priors", "posteriors", "real_arrays", "seeds"]
 
+#: Seeds, for tests of the random streams themselves; to draw data, draw the data (it shrinks).
 seeds = st.integers(min_value=0, max_value=2**32 - 1)
 
 
 @st.composite
 def stochastic_matrices(draw, n_actions, n_states, sparse_rows=True):
-    """A transition array P[a, x, y] whose rows are probability vectors (some with zeros)."""
-    seed = draw(seeds)
-    rng = np.random.default_rng(seed)
-    P = rng.random((n_actions, n_states, n_states))
-    if sparse_rows:
-        P *= rng.random(P.shape) < 0.5
-        P[..., 0] += (P.sum(axis=2) == 0)
-    return P / P.sum(axis=2, keepdims=True)
+    """A transition array P[a, x, y] whose rows are probability vectors (with ``sparse_rows``, some zeros).
+
+    Drawn as integer weights, so a failure shrinks towards rows with one successor.
+    """
+    low = 0 if sparse_rows else 1
+    W = draw(hnp.arrays(np.int64, (n_actions, n_states, n_states), elements=st.integers(low, 9))).astype(float)
+    W[..., 0] += (W.sum(axis=2) == 0)
+    return W / W.sum(axis=2, keepdims=True)
+
+
+def real_arrays(shape, low=-10.0, high=10.0):
+    """Finite float64 arrays of ``shape`` with entries in [low, high] (no subnormals)."""
+    return hnp.arrays(np.float64, shape, elements=st.floats(low, high, allow_subnormal=False))
 
 
 @st.composite
@@ -64,6 +70,33 @@ def sign_tables(draw, max_hypotheses=6, max_states=6, max_actions=4, min_actions
 
 
 @st.composite
+def one_neighborly_sign_tables(draw, max_hypotheses=5, max_states=7, max_actions=3, assumption1=True):
+    """A sign table whose states form a tree of 1-neighbours, so its space is 1-neighborly (Definition 2).
+
+    State 0 draws a set for every hypothesis; every later state copies a parent state and
+    changes the set of exactly one hypothesis, so each tree edge joins cells at distance 1.
+    Every hypothesis is changed on some edge (hence ``X >= K + 1``): with ``assumption1``
+    no hypothesis then keeps one action in every cell, so ``c* < 1`` (claim 9). The draw is
+    structure (parents, changed hypotheses, sets), so failures shrink.
+    """
+    K = draw(st.integers(1, max_hypotheses))
+    X = draw(st.integers(K + 1, max(K + 1, max_states)))
+    A = draw(st.integers(2, max_actions))
+    # sets as bit codes 1 .. 2^A - 1 (non-empty); with Assumption 1, single actions 1, 2, 4, ...
+    codes = [1 << a for a in range(A)] if assumption1 else list(range(1, 2**A))
+    rows = np.zeros((X, K), dtype=np.int64)
+    rows[0] = draw(hnp.arrays(np.int64, (K,), elements=st.sampled_from(codes)))
+    changed = draw(st.permutations(range(K))) + draw(st.lists(st.integers(0, K - 1), min_size=X - 1 - K,
+                                                                  max_size=X - 1 - K))
+    for x, k in enumerate(changed, start=1):
+        rows[x] = rows[draw(st.integers(0, x - 1))]
+        others = [c for c in codes if c != rows[x, k]]
+        rows[x, k] = draw(st.sampled_from(others))
+    sets = (rows.T[:, :, None] >> np.arange(A)) & 1
+    return np.where(sets == 1, 1, -1).astype(np.int8)
+
+
+@st.composite
 def priors(draw, size):
     """A probability vector of length ``size`` with entries bounded away from 0."""
     w = draw(hnp.arrays(np.float64, (size,), elements=st.floats(0.05, 1.0)))
@@ -71,8 +104,25 @@ def priors(draw, size):
 
 
 @st.composite
-def hypothesis_spaces(draw, uniform_prior=False, **table_kwargs):
-    """A HypothesisSpace from a random sign table, with a random or uniform prior."""
-    signs = draw(sign_tables(**table_kwargs))
+def posteriors(draw, n_rows, size, dead=0):
+    """``n_rows`` probability vectors of length ``size``, shape (n_rows, size).
+
+    The first ``min(dead, size - 1)`` entries of every row are 0 (ruled-out hypotheses); the
+    others are drawn weights, possibly 0 too, with at least one positive entry per row.
+    """
+    w = draw(hnp.arrays(np.float64, (n_rows, size), elements=st.floats(0.0, 1.0, allow_subnormal=False)))
+    w[w < 1e-3] = 0.0
+    w[:, :min(dead, size - 1)] = 0.0
+    w[w.sum(axis=1) == 0, -1] = 1.0
+    return w / w.sum(axis=1, keepdims=True)
+
+
+@st.composite
+def hypothesis_spaces(draw, uniform_prior=False, tables=None, **table_kwargs):
+    """A HypothesisSpace from a sign table, with a random or uniform prior.
+
+    The table comes from ``tables`` (a strategy) if given, else from ``sign_tables(**table_kwargs)``.
+    """
+    signs = draw(sign_tables(**table_kwargs) if tables is None else tables)
     prior = None if uniform_prior else draw(priors(signs.shape[0]))
     return HypothesisSpace.from_signs(signs, prior)

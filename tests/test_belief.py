@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 from gbs_theory import AssumptionWarning, InvalidInputError
 from gbs_theory.belief import Belief, Beliefs, action_mass, weighted_prediction
@@ -11,7 +12,7 @@ from gbs_theory.domains import chain_world
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.noise import NoiseModel
 
-from .strategies import hypothesis_spaces, seeds
+from .strategies import hypothesis_spaces, posteriors
 
 
 def _space(optimal_sets, prior=None):
@@ -74,26 +75,28 @@ def test_noiseless_answers_rule_out_and_contradictions_are_refused():
 
 
 @settings(max_examples=8)
-@given(hs=hypothesis_spaces(assumption1=True), seed=seeds, beta=st.floats(0.01, 0.3))
-def test_normalised_and_finite_after_thousands_of_updates(hs, seed, beta):
-    rng = np.random.default_rng(seed)
+@given(hs=hypothesis_spaces(assumption1=True), beta=st.floats(0.01, 0.3), data=st.data())
+def test_normalised_and_finite_after_thousands_of_updates(hs, beta, data):
     m = hs.n_actions
     noise = NoiseModel.per_action(beta_star=min(beta, 0.9 / m), n_actions=m)
     T, steps = 4, 2000
+    # a drawn cycle of queries and answers, repeated: 2000 updates from a few drawn numbers
+    L = data.draw(st.integers(1, 12))
+    cells = data.draw(hnp.arrays(np.int64, (L, T), elements=st.integers(0, hs.n_cells - 1)))
+    actions = data.draw(hnp.arrays(np.int64, (L, T), elements=st.integers(0, m - 1)))
     b = Beliefs.from_prior(hs, T)
-    for _ in range(steps):
-        b = b.update(rng.integers(hs.n_cells, size=T), rng.integers(m, size=T), noise)
+    for s in range(steps):
+        b = b.update(cells[s % L], actions[s % L], noise)
     assert np.isfinite(b.probabilities).all() and not np.isnan(b.log_probabilities).any()
     np.testing.assert_allclose(b.probabilities.sum(axis=1), 1.0, rtol=1e-12)
     assert (b.log_probabilities <= 0).all()
 
 
-@given(hs=hypothesis_spaces(), seed=seeds)
-def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, seed):
-    rng = np.random.default_rng(seed)
+@given(hs=hypothesis_spaces(), data=st.data())
+def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, data):
     noise = NoiseModel.aggregated(gamma_star=0.7, n_actions=hs.n_actions)
-    cells = rng.integers(hs.n_cells, size=(6, 3))
-    actions = rng.integers(hs.n_actions, size=(6, 3))
+    cells = data.draw(hnp.arrays(np.int64, (6, 3), elements=st.integers(0, hs.n_cells - 1)))
+    actions = data.draw(hnp.arrays(np.int64, (6, 3), elements=st.integers(0, hs.n_actions - 1)))
     batch = Beliefs.from_prior(hs, 3)
     for c, a in zip(cells, actions):
         batch = batch.update(c, a, noise)
@@ -106,12 +109,9 @@ def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, seed):
                                    weighted_prediction(batch.action_mass(np.float64))[t], atol=1e-12)
 
 
-@given(hs=hypothesis_spaces(), seed=seeds, dead=st.integers(0, 3))
-def test_the_product_is_exact_on_its_grid_and_independent_of_the_batch(hs, seed, dead):
-    rng = np.random.default_rng(seed)
-    p = rng.dirichlet(np.ones(hs.n_hypotheses), size=4)
-    p[:, :min(dead, hs.n_hypotheses - 1)] = 0.0
-    p /= p.sum(axis=1, keepdims=True)
+@given(hs=hypothesis_spaces(), dead=st.integers(0, 3), data=st.data())
+def test_the_product_is_exact_on_its_grid_and_independent_of_the_batch(hs, dead, data):
+    p = data.draw(posteriors(4, hs.n_hypotheses, dead=dead))
     d32 = action_mass(hs, p, np.float32)
     # exact for p rounded to multiples of 2**-23: the float64 sum of the rounded values, bit for bit
     q = np.rint(p * 2.0**23) / 2.0**23

@@ -15,7 +15,7 @@ from gbs_theory.domains import chain_world
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.noise import NoiseModel
 
-from .strategies import hypothesis_spaces
+from .strategies import hypothesis_spaces, one_neighborly_sign_tables
 
 
 def _eq9_sum(noise):
@@ -394,10 +394,21 @@ def test_report_is_consistent(hs, beta_star, beta_hat, k_nb, data):
     assert not r.statement("theorem3").applies and not r.statement("corollary3").applies
 
 
-@given(hypothesis_spaces(uniform_prior=True, max_hypotheses=5, max_states=5, max_actions=3))
-def test_one_neighborly_with_c_star_below_one_forces_few_hypotheses(hs):
-    # Claim 9, through the report with c* and the neighborliness computed by their modules.
+@given(st.sampled_from(["arbitrary", "1-neighborly", "1-neighborly, Assumption 1"]), st.data())
+def test_one_neighborly_with_c_star_below_one_forces_few_hypotheses(kind, data):
+    # Claim 9, through the report with c* and the neighborliness computed by their modules. Arbitrary
+    # spaces rarely meet the premise (about 4% of them), so two thirds of the examples are built to be
+    # 1-neighborly (a tree of 1-neighbours over the states), with c* < 1 under Assumption 1; merging equal
+    # states and hypotheses then decides N and |H|, which the claim must survive.
+    built = kind != "arbitrary"
+    tables = one_neighborly_sign_tables(assumption1=kind.endswith("Assumption 1")) if built else None
+    hs = data.draw(hypothesis_spaces(uniform_prior=True, tables=tables, max_hypotheses=5, max_states=5,
+                                     max_actions=3))
     r = conditions(hs, NoiseModel.aggregated(gamma_star=0.9, gamma_hat=0.8, n_actions=hs.n_actions))
+    if built:
+        assert r.condition("one_neighborly").holds
+        if hs.satisfies_assumption1():
+            assert r.condition("c_star_below_one").holds
     if r.condition("one_neighborly").holds and r.condition("c_star_below_one").holds:
         assert r.condition("hypotheses_below_cells").holds
     assert r.condition("c_star_below_one").holds == (r.c_star < 1)

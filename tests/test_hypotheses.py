@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from gbs_theory import FiniteMDP, InvalidInputError
 from gbs_theory.hypotheses import HypothesisSpace
 
-from .strategies import priors, seeds, sign_tables
+from .strategies import priors, sign_tables
 
 
 def test_hand_checked_merge_and_partition():
@@ -66,9 +66,9 @@ def test_merging_keeps_the_total_prior_and_leaves_no_duplicates(signs, data):
         assert (hs.hypothesis_of_input[src] == k).all()
 
 
-@given(sign_tables(), seeds)
-def test_permuting_states_permutes_the_cells(signs, seed):
-    perm = np.random.default_rng(seed).permutation(signs.shape[1])
+@given(sign_tables(), st.data())
+def test_permuting_states_permutes_the_cells(signs, data):
+    perm = np.array(data.draw(st.permutations(range(signs.shape[1]))), dtype=np.int64)
     a = HypothesisSpace.from_signs(signs)
     b = HypothesisSpace.from_signs(signs[:, perm, :])
     # State perm[j] of the original is state j of the permuted space.

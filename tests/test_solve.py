@@ -10,7 +10,7 @@ from hypothesis.extra import numpy as hnp
 from gbs_theory import FiniteMDP, InvalidInputError, bellman_residual, optimal_action_sets, q_values
 from gbs_theory.solve import policy_values
 
-from .strategies import finite_mdps, seeds
+from .strategies import finite_mdps
 
 
 def _value_iteration(mdp, R, sweeps=3000):
@@ -23,10 +23,10 @@ def _value_iteration(mdp, R, sweeps=3000):
     return R + mdp.gamma * np.einsum("axy,ky->kxa", P, V)
 
 
-def _rewards(mdp, seed, K=3, state_action=False):
-    rng = np.random.default_rng(seed)
+def _rewards(data, mdp, K=3, state_action=False):
+    """K drawn rewards (state or state-action); small integers and halves, so ties are common."""
     shape = (K, mdp.n_states, mdp.n_actions) if state_action else (K, mdp.n_states)
-    return rng.normal(size=shape) * (rng.random(shape) < 0.6)
+    return data.draw(hnp.arrays(np.float64, shape, elements=st.integers(-6, 6).map(lambda v: v / 2)))
 
 
 def test_single_absorbing_state_has_the_geometric_value():
@@ -52,40 +52,40 @@ def test_stochastic_two_state_closed_form():
     np.testing.assert_allclose(Q[0, :, 0], [1 / (1 - g / 2), 0.0], atol=1e-14)
 
 
-@given(finite_mdps(), seeds, st.booleans())
-def test_q_satisfies_the_bellman_optimality_equation(mdp, seed, state_action):
-    R = _rewards(mdp, seed, state_action=state_action)
+@given(finite_mdps(), st.booleans(), st.data())
+def test_q_satisfies_the_bellman_optimality_equation(mdp, state_action, data):
+    R = _rewards(data, mdp, state_action=state_action)
     Q = q_values(mdp, R)
     scale = np.abs(R).max(initial=1.0) / (1 - mdp.gamma)
     assert (bellman_residual(mdp, R, Q) <= 1e-9 * scale).all()
 
 
-@given(finite_mdps(max_states=5), seeds)
-def test_q_matches_plain_value_iteration(mdp, seed):
-    R = np.broadcast_to(_rewards(mdp, seed)[:, :, None], (3, mdp.n_states, mdp.n_actions))
+@given(finite_mdps(max_states=5), st.data())
+def test_q_matches_plain_value_iteration(mdp, data):
+    R = np.broadcast_to(_rewards(data, mdp)[:, :, None], (3, mdp.n_states, mdp.n_actions))
     np.testing.assert_allclose(q_values(mdp, R), _value_iteration(mdp, np.asarray(R)), atol=1e-9)
 
 
-@given(finite_mdps(max_states=5), seeds)
-def test_deterministic_kernel_and_linear_solve_agree(mdp, seed):
-    R = _rewards(mdp, seed, state_action=True)
+@given(finite_mdps(max_states=5), st.data())
+def test_deterministic_kernel_and_linear_solve_agree(mdp, data):
+    R = _rewards(data, mdp, state_action=True)
     dense = FiniteMDP(mdp.dense_transitions() * (1 - 1e-13) + 1e-13 / mdp.n_states, mdp.gamma)
     assert not dense.is_deterministic or mdp.n_states == 1
     np.testing.assert_allclose(q_values(mdp, R), q_values(dense, R), atol=1e-9)
 
 
-@given(finite_mdps(max_states=5), seeds)
-def test_sparse_and_dense_storage_give_the_same_q(mdp, seed):
-    R = _rewards(mdp, seed)
+@given(finite_mdps(max_states=5), st.data())
+def test_sparse_and_dense_storage_give_the_same_q(mdp, data):
+    R = _rewards(data, mdp)
     P = mdp.dense_transitions()
     sparse = FiniteMDP([sp.csr_array(m) for m in P], mdp.gamma)
     dense = FiniteMDP(P, mdp.gamma)
     np.testing.assert_allclose(q_values(sparse, R), q_values(dense, R), atol=1e-10)
 
 
-@given(finite_mdps(), seeds)
-def test_optimal_sets_are_never_empty_and_contain_the_argmax(mdp, seed):
-    Q = q_values(mdp, _rewards(mdp, seed))
+@given(finite_mdps(), st.data())
+def test_optimal_sets_are_never_empty_and_contain_the_argmax(mdp, data):
+    Q = q_values(mdp, _rewards(data, mdp))
     sets = optimal_action_sets(Q)
     assert sets.any(axis=2).all()
     assert np.take_along_axis(sets, Q.argmax(axis=2)[:, :, None], axis=2).all()

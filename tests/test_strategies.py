@@ -18,7 +18,7 @@ from gbs_theory.strategies.gbs import one_neighbour_pairs
 from gbs_theory.strategies.iqbc import vote_entropy
 from gbs_theory.strategies.reward_queries import answer_information, group_separation
 
-from .strategies import hypothesis_spaces, seeds
+from .strategies import hypothesis_spaces, posteriors, real_arrays, seeds, stochastic_matrices
 
 
 def _space(actions, prior=None, n_actions=3):
@@ -113,11 +113,9 @@ def test_vote_entropy_with_approval_votes():
                                [[np.log(2), 0.0, -(2 / 3 * np.log(2 / 3) + 1 / 3 * np.log(1 / 3))]])
 
 
-def _random_problem(seed, X=4, A=3, K=12):
-    rng = np.random.default_rng(seed)
-    P = rng.random((A, X, X)) ** 3
-    P /= P.sum(axis=2, keepdims=True)
-    R = rng.random((K, X)) * (rng.random((K, X)) < 0.6)
+def _random_problem(data, X=4, A=3, K=12):
+    P = data.draw(stochastic_matrices(A, X, sparse_rows=False))
+    R = data.draw(real_arrays((K, X), 0.0, 1.0))
     R[:, 0] = 0.1
     return make_problem("random", FiniteMDP(P, 0.9), R, np.full(K, 1 / K), 0,
                         NoiseModel.aggregated(0.8, n_actions=A), "test")
@@ -148,14 +146,14 @@ def _emg_by_definition(problem, belief, noise):
 
 
 @settings(max_examples=8)
-@given(seed=seeds)
-def test_emg_gains_match_their_definition(seed):
-    problem = _random_problem(seed)
+@given(data=st.data())
+def test_emg_gains_match_their_definition(data):
+    problem = _random_problem(data)
     emg = EMG().bind(problem, problem.noise)
     belief = Belief(problem.hypotheses)
-    rng = np.random.default_rng(seed)
     for _ in range(2):
-        belief = belief.update(int(rng.integers(problem.hypotheses.n_cells)), int(rng.integers(3)), problem.noise)
+        cell = data.draw(st.integers(0, problem.hypotheses.n_cells - 1))
+        belief = belief.update(cell, data.draw(st.integers(0, 2)), problem.noise)
     gains = emg.gains(belief.batch)[0]
     np.testing.assert_allclose(gains, _emg_by_definition(problem, belief, problem.noise), atol=1e-8)
     assert (gains >= -1e-9).all()
@@ -246,11 +244,11 @@ def test_reward_queries_pick_the_separating_state():
         RewardQueries().select(Belief(hs), 0)
 
 
-@given(hs=hypothesis_spaces(), seed=seeds)
-def test_rows_do_not_depend_on_their_batch(hs, seed):
-    rng = np.random.default_rng(seed)
-    p = rng.dirichlet(np.ones(hs.n_hypotheses), size=3)
-    batch = Beliefs(hs, np.log(p))
+@given(hs=hypothesis_spaces(), seed=seeds, data=st.data())
+def test_rows_do_not_depend_on_their_batch(hs, seed, data):
+    p = data.draw(posteriors(3, hs.n_hypotheses))
+    with np.errstate(divide="ignore"):
+        batch = Beliefs(hs, np.log(p))
     for s in (GBS(version=1), GBS(version=2), GBS(version=3), IQBC(), IQBC(committee="sampled"),
               IQBC(votes="normalised"), RandomQueries()):
         together = s.select_batch(batch, [np.random.default_rng([seed, t]) for t in range(3)]).index
