@@ -3,7 +3,7 @@
 A belief is kept as log-probabilities (float64): after hundreds of updates with
 ``gammahat / betahat = 9`` the plain products underflow, the logarithms do not.
 
-The quantities of ``../shared/theory.md`` Section 1, over cells ``i`` and actions ``a``:
+The quantities of docs/theory/setting.md, over cells ``i`` and actions ``a``:
 
 * ``delta(p, i, a) = p({h : a in A_h([x]_i)})``, the mass on hypotheses that find ``a``
   optimal (eq. 14), and ``f(p, i, a) = sum_h p(h) h([x]_i, a) = 2 delta - 1``;

@@ -1,7 +1,7 @@
 """The hypothesis space H of greedy policies and its partition of states into cells.
 
 A sampled reward ``r_k`` defines the hypothesis ``h_k(x, a) = 2 * 1[a in A_k(x)] - 1``
-(``../shared/theory.md``, Section 1). Identical hypotheses are merged and their prior
+(docs/theory/setting.md). Identical hypotheses are merged and their prior
 masses summed (paper, footnote 2), and the states are partitioned into the coarsest
 cells on which every hypothesis is constant: ``x ~ y`` iff ``h(x, .) = h(y, .)`` for all
 ``h`` in H. The theory (Definitions 1-2, W, c*, Algorithms 1-3) is stated on these cells.

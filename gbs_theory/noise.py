@@ -1,6 +1,6 @@
 """The expert's true noise and the learner's estimate of it.
 
-Two noise models appear in the paper (``../shared/theory.md``, Sections 1 and 3):
+Two noise models appear in the paper (docs/theory/setting.md, docs/theory/statements.md):
 
 * ``"per_action"``, the perturbed expert of eq. (2) with update (6): in state ``x`` each
   optimal action has probability ``gamma(x)`` and each other action ``beta(x)``. Under

@@ -2,8 +2,8 @@
 
 ``q_values`` returns the optimal state-action values ``Q*_k`` of eq. (1) for a batch of
 ``K`` rewards, and ``optimal_action_sets`` turns them into the greedy sets
-``A_k(x) = argmax_a Q_k(x, a)`` with an explicit tie tolerance (``../shared/theory.md``,
-Section 1). Everything downstream (hypotheses, cells, neighbourhoods, c*) is built on
+``A_k(x) = argmax_a Q_k(x, a)`` with an explicit tie tolerance (docs/theory/setting.md).
+Everything downstream (hypotheses, cells, neighbourhoods, c*) is built on
 these sets, so ties are never broken by ``argmax``. ``solve_optimal_sets`` does both steps
 at once, without storing ``Q`` for deterministic MDPs (the large domains).
 """

@@ -1,4 +1,4 @@
-"""GBS-IRL, Algorithms 1, 2 and 3 (``../shared/theory.md``, Section 2).
+"""GBS-IRL, Algorithms 1, 2 and 3 (docs/theory/algorithms.md).
 
 All three look at the weighted prediction ``W(p_t, [x]_i)`` of every cell and its
 minimum ``c_t = min_i W(p_t, [x]_i)``:

@@ -3,7 +3,7 @@
 IQBC queries the state of largest vote entropy ``V_E(x) = -sum_a v(x, a) log v(x, a)``,
 where ``v(x, .)`` is the committee's vote share on the actions at ``x``. The paper
 writes ``v(x, a) = n_H(x, a) / |H|`` with ``n_H(x, a)`` the number of hypotheses of the
-fixed H with ``a`` optimal (``../shared/theory.md``, Section 3): read literally, the
+fixed H with ``a`` optimal (docs/theory/algorithms.md): read literally, the
 votes never change with the data and IQBC queries the same state forever. A committee
 "reflects what has been learned" when its members are drawn from the current posterior;
 :class:`IQBC` offers three committees:
