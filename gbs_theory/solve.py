@@ -279,6 +279,8 @@ def policy_values(mdp, rewards, policies):
     rewards = check_array(rewards, "rewards", owner, shape=(None, None, X, A))
     check_finite(rewards, "rewards", owner)
     n_rewards, n_policies = rewards.shape[:2]
+    if n_rewards == 0 or n_policies == 0:
+        fail("rewards", owner, "hold at least one reward for at least one policy (R, P >= 1)", f"shape {rewards.shape}")
     policies = _check_policies(policies, n_policies, X, A, owner)
     rows = np.arange(X)
     r_pi = rewards[:, np.arange(n_policies)[:, None], rows[None, :], policies].reshape(n_rewards, n_policies * X)

@@ -173,6 +173,9 @@ BAD = [
      r"'mdp' parameter of policy_values must be a FiniteMDP"),
     ("values-reward-shape", lambda: policy_values(_mdp, np.zeros((1, 3, 2)), np.zeros((1, 3), int)),
      r"'rewards' parameter of policy_values must have shape \(any, any, 3, 2\); got shape \(1, 3, 2\)"),
+    ("values-no-policy", lambda: policy_values(_mdp, np.zeros((1, 0, 3, 2)), np.zeros((0, 3), int)),
+     r"^The 'rewards' parameter of policy_values must hold at least one reward for at least one policy "
+     r"\(R, P >= 1\); got shape \(1, 0, 3, 2\) instead.$"),
     ("values-reward-nan", lambda: policy_values(_mdp, np.full((1, 1, 3, 2), np.nan), np.zeros((1, 3), int)),
      r"'rewards' parameter of policy_values must contain only finite values"),
     ("values-policy-shape", lambda: policy_values(_mdp, np.zeros((1, 2, 3, 2)), np.zeros((1, 3), int)),
