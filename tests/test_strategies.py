@@ -117,8 +117,8 @@ def _random_problem(data, X=4, A=3, K=12):
     P = data.draw(stochastic_matrices(A, X, sparse_rows=False))
     R = data.draw(real_arrays((K, X), 0.0, 1.0))
     R[:, 0] = 0.1
-    return make_problem("random", FiniteMDP(P, 0.9), R, np.full(K, 1 / K), 0,
-                        NoiseModel.aggregated(0.8, n_actions=A), "test")
+    return make_problem("random", FiniteMDP(P, 0.9), R, prior=np.full(K, 1 / K), true_reward_index=0,
+                        noise=NoiseModel.aggregated(0.8, n_actions=A), description="test")
 
 
 def _emg_by_definition(problem, belief, noise):
