@@ -246,13 +246,13 @@ def test_reward_queries_pick_the_separating_state():
 
 @given(hs=hypothesis_spaces(), seed=seeds, data=st.data())
 def test_rows_do_not_depend_on_their_batch(hs, seed, data):
-    p = data.draw(posteriors(3, hs.n_hypotheses))
-    with np.errstate(divide="ignore"):
-        batch = Beliefs(hs, np.log(p))
+    # The batch holds exactly the rows the single beliefs hold (normalised as Belief normalises them).
+    rows = [Belief(hs, p) for p in data.draw(posteriors(3, hs.n_hypotheses))]
+    batch = Beliefs(hs, np.concatenate([b.batch.log_probabilities for b in rows]))
     for s in (GBS(version=1), GBS(version=2), GBS(version=3), IQBC(), IQBC(committee="sampled"),
               IQBC(votes="normalised"), RandomQueries()):
         together = s.select_batch(batch, [np.random.default_rng([seed, t]) for t in range(3)]).index
-        alone = [s.select(Belief(hs, p[t]), np.random.default_rng([seed, t])).index for t in range(3)]
+        alone = [s.select(rows[t], np.random.default_rng([seed, t])).index for t in range(3)]
         np.testing.assert_array_equal(together, alone)
 
 
