@@ -34,16 +34,15 @@ from pathlib import Path
 import numpy as np
 
 from ._rng import spawn
-from ._validation import check_scalar, fail
+from ._validation import check_indices, check_scalar, fail
 from .belief import Beliefs
 from .expert import NoisyExpert
 from .hypotheses import HypothesisSpace
 from .mdp import FiniteMDP
 from .noise import NoiseModel
 from .problem import Problem
-from .solve import q_values
+from .solve import policy_values, q_values
 from .strategies.base import STOP, QueryStrategy
-from .strategies.emg import policy_values
 from .summary import summarize
 
 __all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics"]
@@ -133,6 +132,8 @@ def learner_policies(hs):
     The learner acts on its MAP hypothesis ``hhat_t`` (the output of Algorithms 1-3); with
     several optimal actions it takes the first, a fixed documented rule.
     """
+    if not isinstance(hs, HypothesisSpace):
+        fail("hs", "learner_policies", "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
     return np.argmax(hs.signs > 0, axis=2)[:, hs.cell_of_state]
 
 
@@ -152,10 +153,12 @@ def policy_metrics(problem, hypotheses=None):
     value_loss : ndarray of float64, shape (J,)
         ``mean_x [V*(x) - V^{pi_k}(x)]`` under ``r*``.
     """
+    if not isinstance(problem, Problem):
+        fail("problem", "policy_metrics", "be a Problem", f"an object of type {type(problem).__name__}")
     hs, mdp = problem.hypotheses, problem.mdp
     policies = learner_policies(hs)
     if hypotheses is not None:
-        policies = policies[np.asarray(hypotheses, dtype=np.int64)]
+        policies = policies[check_indices(hypotheses, "hypotheses", "policy_metrics", hs.n_hypotheses)]
     optimal = problem.true_optimal_sets()
     accuracy = optimal[np.arange(hs.n_states)[None, :], policies].sum(axis=1)
     r_star = problem.true_reward[None]
@@ -426,6 +429,14 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
                    noise, expert, sigma_hat, n_steps, seed)
     root = None
     if directory is not None:
+        if not isinstance(directory, (str, os.PathLike)):
+            fail("directory", owner, "be a path (str or os.PathLike) or None",
+                 f"an object of type {type(directory).__name__}")
+        taken = {}
+        for name in named:
+            if taken.setdefault(_safe(name), name) != name:
+                fail("strategies", owner, "have names that stay distinct as folder names (letters, digits, - and _ "
+                     "are kept, other characters become _)", f"{taken[_safe(name)]!r} and {name!r}")
         key = _digest(_FORMAT, _problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)
         root = Path(directory) / f"{_safe(problem.name)}-{key}"
     tasks, done, folders = [], {}, {}
@@ -505,6 +516,8 @@ def _named_strategies(strategies, owner):
     if not named:
         fail("strategies", owner, "hold at least one strategy", "none")
     for name, s in named.items():
+        if not isinstance(name, str) or not name:
+            fail("strategies", owner, "be named by non-empty strings (the keys of a dict)", repr(name))
         if not isinstance(s, QueryStrategy):
             fail("strategies", owner, "hold QueryStrategy objects", f"{type(s).__name__} under {name!r}")
     return named

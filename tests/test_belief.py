@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 from gbs_theory import AssumptionWarning, InvalidInputError
 from gbs_theory.belief import Belief, Beliefs, action_mass, weighted_prediction
@@ -11,7 +12,7 @@ from gbs_theory.domains import chain_world
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.noise import NoiseModel
 
-from .strategies import hypothesis_spaces, seeds
+from .strategies import hypothesis_spaces, posteriors
 
 
 def _space(optimal_sets, prior=None):
@@ -74,26 +75,28 @@ def test_noiseless_answers_rule_out_and_contradictions_are_refused():
 
 
 @settings(max_examples=8)
-@given(hs=hypothesis_spaces(assumption1=True), seed=seeds, beta=st.floats(0.01, 0.3))
-def test_normalised_and_finite_after_thousands_of_updates(hs, seed, beta):
-    rng = np.random.default_rng(seed)
+@given(hs=hypothesis_spaces(assumption1=True), beta=st.floats(0.01, 0.3), data=st.data())
+def test_normalised_and_finite_after_thousands_of_updates(hs, beta, data):
     m = hs.n_actions
     noise = NoiseModel.per_action(beta_star=min(beta, 0.9 / m), n_actions=m)
     T, steps = 4, 2000
+    # a drawn cycle of queries and answers, repeated: 2000 updates from a few drawn numbers
+    L = data.draw(st.integers(1, 12))
+    cells = data.draw(hnp.arrays(np.int64, (L, T), elements=st.integers(0, hs.n_cells - 1)))
+    actions = data.draw(hnp.arrays(np.int64, (L, T), elements=st.integers(0, m - 1)))
     b = Beliefs.from_prior(hs, T)
-    for _ in range(steps):
-        b = b.update(rng.integers(hs.n_cells, size=T), rng.integers(m, size=T), noise)
+    for s in range(steps):
+        b = b.update(cells[s % L], actions[s % L], noise)
     assert np.isfinite(b.probabilities).all() and not np.isnan(b.log_probabilities).any()
     np.testing.assert_allclose(b.probabilities.sum(axis=1), 1.0, rtol=1e-12)
     assert (b.log_probabilities <= 0).all()
 
 
-@given(hs=hypothesis_spaces(), seed=seeds)
-def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, seed):
-    rng = np.random.default_rng(seed)
+@given(hs=hypothesis_spaces(), data=st.data())
+def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, data):
     noise = NoiseModel.aggregated(gamma_star=0.7, n_actions=hs.n_actions)
-    cells = rng.integers(hs.n_cells, size=(6, 3))
-    actions = rng.integers(hs.n_actions, size=(6, 3))
+    cells = data.draw(hnp.arrays(np.int64, (6, 3), elements=st.integers(0, hs.n_cells - 1)))
+    actions = data.draw(hnp.arrays(np.int64, (6, 3), elements=st.integers(0, hs.n_actions - 1)))
     batch = Beliefs.from_prior(hs, 3)
     for c, a in zip(cells, actions):
         batch = batch.update(c, a, noise)
@@ -106,12 +109,9 @@ def test_batched_rows_equal_single_beliefs_and_updates_commute(hs, seed):
                                    weighted_prediction(batch.action_mass(np.float64))[t], atol=1e-12)
 
 
-@given(hs=hypothesis_spaces(), seed=seeds, dead=st.integers(0, 3))
-def test_the_product_is_exact_on_its_grid_and_independent_of_the_batch(hs, seed, dead):
-    rng = np.random.default_rng(seed)
-    p = rng.dirichlet(np.ones(hs.n_hypotheses), size=4)
-    p[:, :min(dead, hs.n_hypotheses - 1)] = 0.0
-    p /= p.sum(axis=1, keepdims=True)
+@given(hs=hypothesis_spaces(), dead=st.integers(0, 3), data=st.data())
+def test_the_product_is_exact_on_its_grid_and_independent_of_the_batch(hs, dead, data):
+    p = data.draw(posteriors(4, hs.n_hypotheses, dead=dead))
     d32 = action_mass(hs, p, np.float32)
     # exact for p rounded to multiples of 2**-23: the float64 sum of the rounded values, bit for bit
     q = np.rint(p * 2.0**23) / 2.0**23
@@ -152,7 +152,32 @@ BAD = [
     ("reward-value-nan", lambda: Belief(_HS, rewards=np.zeros((2, 2))).update_reward(0, np.nan, 1.0),
      "'value' parameter of Belief.update_reward must be finite"),
     ("batch-wrong-length", lambda: Beliefs.from_prior(_HS, 2).update([0], [0], _NOISE),
-     "'cells' parameter of Beliefs.update must be 2 integer"),
+     r"'cells' parameter of Beliefs.update must be a 1-D array of integers of length 2; got an array of shape "
+     r"\(1,\)"),
+    ("batch-bool-actions", lambda: Beliefs.from_prior(_HS, 1).update([0], [True], _NOISE),
+     r"^The 'actions' parameter of Beliefs.update must be a 1-D array of integers of length 1; got an array of "
+     r"shape \(1,\) and dtype bool instead.$"),
+    ("batch-action-out-of-range", lambda: Beliefs.from_prior(_HS, 2).update([0, 1], [0, 5], _NOISE),
+     r"^The 'actions' parameter of Beliefs.update must lie in range\(0, 2\); got 5 at index 1 instead.$"),
+    ("probabilities-strings", lambda: Belief(_HS, ["0.5", "0.5"]),
+     r"^The 'probabilities' parameter of Belief must hold real numbers; got an array of dtype <U3 instead.$"),
+    ("rewards-strings", lambda: Belief(_HS, rewards=[["0", "1"], ["1", "0"]]),
+     r"'rewards' parameter of Belief must hold real numbers"),
+    ("reward-value-string", lambda: Belief(_HS, rewards=np.zeros((2, 2))).update_reward(0, "1.0", 1.0),
+     r"^The 'value' parameter of Belief.update_reward must be a real number; got '1.0' instead.$"),
+    ("from-prior-float-trials", lambda: Beliefs.from_prior(_HS, 2.0),
+     r"^The 'n_trials' parameter of Beliefs.from_prior must be a integer; got 2.0 instead.$"),
+    ("from-prior-bool-trials", lambda: Beliefs.from_prior(_HS, True), r"'n_trials'.*must be a integer; got True"),
+    ("from-prior-not-a-space", lambda: Beliefs.from_prior("H", 2), r"'hs' parameter of Beliefs.from_prior"),
+    ("beliefs-not-a-space", lambda: Beliefs("H", np.zeros((1, 2))),
+     r"^The 'hs' parameter of Beliefs must be a HypothesisSpace; got an object of type str instead.$"),
+    ("beliefs-wrong-columns", lambda: Beliefs(_HS, np.zeros((1, 3))),
+     r"^The 'log_probabilities' parameter of Beliefs must have shape \(any, 2\); got shape \(1, 3\) instead.$"),
+    ("beliefs-nan", lambda: Beliefs(_HS, np.array([[np.nan, 0.0]])),
+     r"^The 'log_probabilities' parameter of Beliefs must hold log-probabilities \(finite or -inf, never NaN or "
+     r"\+inf\); got nan instead.$"),
+    ("beliefs-rewards-shape", lambda: Beliefs(_HS, np.log([[0.5, 0.5]]), np.zeros((2, 3))),
+     r"'rewards' parameter of Beliefs must have shape \(2, 2\)"),
 ]
 
 

@@ -8,13 +8,14 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from gbs_theory import AssumptionViolationError, AssumptionWarning, InvalidInputError
-from gbs_theory.bounds import (conditions, epsilon, epsilon_printed, expected_eta, initial_odds, rate_lambda,
-                               sample_complexity, theorem2_bound)
+from gbs_theory.bounds import (epsilon, epsilon_printed, expected_eta, initial_odds, rate_lambda, sample_complexity,
+                               theorem2_bound)
+from gbs_theory.conditions import conditions
 from gbs_theory.domains import chain_world
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.noise import NoiseModel
 
-from .strategies import hypothesis_spaces
+from .strategies import hypothesis_spaces, one_neighborly_sign_tables
 
 
 def _eq9_sum(noise):
@@ -265,6 +266,19 @@ def test_neighborliness_and_c_star_are_computed_when_not_given():
     assert r.applicable == conditions(hs, noise, h, c_star=CHAIN_C_STAR, neighborliness=1).applicable
 
 
+def test_precomputed_structure_gives_the_same_report():
+    from gbs_theory.coherence import coherence
+    from gbs_theory.neighborhood import neighborliness
+
+    for beta_hat in (0.2, None):
+        hs, noise, h = _chain(beta_hat=beta_hat)
+        computed = conditions(hs, noise, h)
+        result = coherence(hs)
+        assert conditions(hs, noise, h, coherence=result, neighborliness=neighborliness(hs)) == computed
+        assert conditions(hs, noise, h, c_star=result.c_star, neighborliness=neighborliness(hs)) == computed
+        assert conditions(hs, noise, h, coherence=result) == computed
+
+
 def test_exact_noise_leaves_every_bound_silent():
     hs, noise, h = _chain(beta_hat=None)
     r = conditions(hs, noise, h, c_star=CHAIN_C_STAR, neighborliness=1)
@@ -380,10 +394,21 @@ def test_report_is_consistent(hs, beta_star, beta_hat, k_nb, data):
     assert not r.statement("theorem3").applies and not r.statement("corollary3").applies
 
 
-@given(hypothesis_spaces(uniform_prior=True, max_hypotheses=5, max_states=5, max_actions=3))
-def test_one_neighborly_with_c_star_below_one_forces_few_hypotheses(hs):
-    # Claim 9, through the report with c* and the neighborliness computed by their modules.
+@given(st.sampled_from(["arbitrary", "1-neighborly", "1-neighborly, Assumption 1"]), st.data())
+def test_one_neighborly_with_c_star_below_one_forces_few_hypotheses(kind, data):
+    # Claim 9, through the report with c* and the neighborliness computed by their modules. Arbitrary
+    # spaces rarely meet the premise (about 4% of them), so two thirds of the examples are built to be
+    # 1-neighborly (a tree of 1-neighbours over the states), with c* < 1 under Assumption 1; merging equal
+    # states and hypotheses then decides N and |H|, which the claim must survive.
+    built = kind != "arbitrary"
+    tables = one_neighborly_sign_tables(assumption1=kind.endswith("Assumption 1")) if built else None
+    hs = data.draw(hypothesis_spaces(uniform_prior=True, tables=tables, max_hypotheses=5, max_states=5,
+                                     max_actions=3))
     r = conditions(hs, NoiseModel.aggregated(gamma_star=0.9, gamma_hat=0.8, n_actions=hs.n_actions))
+    if built:
+        assert r.condition("one_neighborly").holds
+        if hs.satisfies_assumption1():
+            assert r.condition("c_star_below_one").holds
     if r.condition("one_neighborly").holds and r.condition("c_star_below_one").holds:
         assert r.condition("hypotheses_below_cells").holds
     assert r.condition("c_star_below_one").holds == (r.c_star < 1)
@@ -396,6 +421,16 @@ _N2 = NoiseModel.per_action(beta_star=0.1, n_actions=2, beta_hat=0.2)
 
 def _hs():
     return chain_world(4, true_boundary=1).hypotheses
+
+
+def _hs3():
+    return HypothesisSpace.from_signs(np.array([[[1, -1, -1], [-1, 1, -1]], [[-1, 1, -1], [-1, -1, 1]]]))
+
+
+def _coherence_of_hs():
+    from gbs_theory.coherence import coherence
+
+    return coherence(_hs())
 
 
 BAD = [
@@ -440,6 +475,25 @@ BAD = [
      "The 'p0_true' parameter of initial_odds must satisfy 0.0 < p0_true <= 1.0; got 1.5 instead."),
     ("complexity delta", lambda: sample_complexity(1.0, 0.1, 3), InvalidInputError,
      "The 'delta' parameter of sample_complexity must satisfy 0.0 < delta < 1.0; got 1.0 instead."),
+    ("complexity delta string", lambda: sample_complexity("0.1", 0.1, 3), InvalidInputError,
+     "The 'delta' parameter of sample_complexity must be a real number; got '0.1' instead."),
+    ("lambda eps string", lambda: rate_lambda("0.3", 0.0), InvalidInputError,
+     "The 'eps' parameter of rate_lambda must hold real numbers; got '0.3' instead."),
+    ("lambda eps bool", lambda: rate_lambda(True, 0.0), InvalidInputError,
+     "The 'eps' parameter of rate_lambda must hold real numbers; got True instead."),
+    ("lambda eps complex", lambda: rate_lambda(0.3 + 0j, 0.0), InvalidInputError,
+     "The 'eps' parameter of rate_lambda must hold real numbers; got (0.3+0j) instead."),
+    ("lambda statement list", lambda: rate_lambda(0.3, 0.0, ["theorem2"]), InvalidInputError,
+     "The 'statement' parameter of rate_lambda must be one of ('theorem2', 'corollary1', 'corollary2', "
+     "'corollary3'); got ['theorem2'] instead."),
+    ("eta delta strings", lambda: expected_eta(_N2, ["0.5", "0.5"], np.array([True, False])), InvalidInputError,
+     "The 'delta' parameter of expected_eta must hold real numbers; got an array of dtype <U3 instead."),
+    ("eta delta bools", lambda: expected_eta(_N2, [True, False], np.array([True, False])), InvalidInputError,
+     "The 'delta' parameter of expected_eta must hold real numbers; got an array of dtype bool instead."),
+    ("bound n_hypotheses float", lambda: theorem2_bound(1, 0.1, 3.0), InvalidInputError,
+     "The 'n_hypotheses' parameter of theorem2_bound must be a integer; got 3.0 instead."),
+    ("odds bool", lambda: initial_odds(True), InvalidInputError,
+     "The 'p0_true' parameter of initial_odds must be a real number; got True instead."),
     ("conditions hs", lambda: conditions("hs", _N2, c_star=0.0, neighborliness=1), InvalidInputError,
      "The 'hs' parameter of conditions must be a HypothesisSpace"),
     ("conditions cells", lambda: conditions(_hs(), NoiseModel.per_action([0.1] * 3, 2), c_star=0.0,
@@ -462,6 +516,17 @@ BAD = [
      "The 'c_star' parameter of conditions must be 1, since hypothesis 0 has action 0 optimal in every cell"),
     ("conditions neighborliness", lambda: conditions(_hs(), _N2, c_star=0.0, neighborliness=-1),
      InvalidInputError, "The 'neighborliness' parameter of conditions must satisfy 0 <= neighborliness"),
+    ("conditions coherence type", lambda: conditions(_hs(), _N2, coherence=-1.0, neighborliness=1),
+     InvalidInputError, "The 'coherence' parameter of conditions must be a CoherenceResult (from "
+     "gbs_theory.coherence.coherence); got an object of type float instead."),
+    ("conditions coherence and c*", lambda: conditions(_hs(), _N2, coherence=_coherence_of_hs(), c_star=-1.0,
+                                                       neighborliness=1),
+     InvalidInputError, "The 'c_star' parameter of conditions must be left out when coherence is given (c* is "
+     "coherence.c_star); got -1.0 instead."),
+    ("conditions coherence of another space",
+     lambda: conditions(_hs3(), NoiseModel.per_action(0.1, 3, 0.2), coherence=_coherence_of_hs(), neighborliness=1),
+     InvalidInputError, "The 'coherence' parameter of conditions must be the coherence of a space with m = 3 "
+     "actions; got a result over 2 actions instead."),
 ]
 
 

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from gbs_theory import FiniteMDP, InvalidInputError
 from gbs_theory.hypotheses import HypothesisSpace
 
-from .strategies import priors, seeds, sign_tables
+from .strategies import priors, sign_tables
 
 
 def test_hand_checked_merge_and_partition():
@@ -66,9 +66,9 @@ def test_merging_keeps_the_total_prior_and_leaves_no_duplicates(signs, data):
         assert (hs.hypothesis_of_input[src] == k).all()
 
 
-@given(sign_tables(), seeds)
-def test_permuting_states_permutes_the_cells(signs, seed):
-    perm = np.random.default_rng(seed).permutation(signs.shape[1])
+@given(sign_tables(), st.data())
+def test_permuting_states_permutes_the_cells(signs, data):
+    perm = np.array(data.draw(st.permutations(range(signs.shape[1]))), dtype=np.int64)
     a = HypothesisSpace.from_signs(signs)
     b = HypothesisSpace.from_signs(signs[:, perm, :])
     # State perm[j] of the original is state j of the permuted space.
@@ -116,7 +116,8 @@ BAD = [
     ("empty-set", lambda: HypothesisSpace.from_optimal_sets(np.zeros((1, 2, 2), dtype=bool)),
      r"'sets'.*at least one optimal action.*\(k=0, x=0\)"),
     ("not-bool", lambda: HypothesisSpace.from_optimal_sets(np.ones((1, 2, 2))), r"'sets'.*boolean.*float64"),
-    ("bad-sign", lambda: HypothesisSpace.from_signs(np.array([[[1, 0]]])), r"'signs'.*-1 and \+1.*0 at index \(0, 0, 1\)"),
+    ("bad-sign", lambda: HypothesisSpace.from_signs(np.array([[[1, 0]]])),
+     r"'signs'.*-1 and \+1.*0 at index \(0, 0, 1\)"),
     ("rank", lambda: HypothesisSpace.from_signs(np.array([[1, -1]])), r"'signs'.*\(K, X, A\)"),
     ("no-hypothesis", lambda: HypothesisSpace.from_signs(np.zeros((0, 2, 2))), r"'signs'.*K, X, A >= 1"),
     ("prior-length", lambda: HypothesisSpace.from_signs(np.array([[[1, -1]]]), prior=[0.5, 0.5]),
@@ -127,6 +128,28 @@ BAD = [
      r"'prior'.*non-negative.*-0.5 at index 1"),
     ("prior-nan", lambda: HypothesisSpace.from_signs(np.array([[[1, -1]], [[-1, 1]]]), prior=[np.nan, 1.0]),
      r"'prior'.*finite"),
+    ("signs-ragged", lambda: HypothesisSpace.from_signs([[[1, -1]], [[1]]]),
+     r"^The 'signs' parameter of HypothesisSpace.from_signs must be a regular array \(nested sequences of equal "
+     r"lengths\); got a ragged sequence \(sub-sequences of unequal lengths\) instead.$"),
+    ("sets-ragged", lambda: HypothesisSpace.from_optimal_sets([[[True, False], [True, True]], [[True, False]]]),
+     r"^The 'sets' parameter of HypothesisSpace.from_optimal_sets must be a regular array \(nested sequences of "
+     r"equal lengths\); got a ragged sequence \(sub-sequences of lengths \[1, 2\]\) instead.$"),
+    ("signs-object", lambda: HypothesisSpace.from_signs(np.array([[[1, -1]]], dtype=object)),
+     r"^The 'signs' parameter of HypothesisSpace.from_signs must hold real numbers; got an array of dtype object "
+     r"instead.$"),
+    ("signs-complex", lambda: HypothesisSpace.from_signs(np.array([[[1 + 0j, -1]]])),
+     r"'signs' parameter of HypothesisSpace.from_signs must hold real numbers; got an array of dtype complex128"),
+    ("signs-bool", lambda: HypothesisSpace.from_signs(np.array([[[True, False]]])),
+     r"'signs'.*must hold real numbers; got an array of dtype bool"),
+    ("signs-strings", lambda: HypothesisSpace.from_signs([[["1", "-1"]]]), r"'signs'.*real numbers.*dtype <U2"),
+    ("sets-object", lambda: HypothesisSpace.from_optimal_sets(np.array([[[True, False]]], dtype=object)),
+     r"'sets'.*boolean array; got dtype object"),
+    ("prior-strings", lambda: HypothesisSpace.from_signs([[[1, -1]], [[-1, 1]]], prior=["0.5", "0.5"]),
+     r"^The 'prior' parameter of HypothesisSpace.from_signs must hold real numbers; got an array of dtype <U3 "
+     r"instead.$"),
+    ("prior-bool", lambda: HypothesisSpace.from_signs([[[1, -1]]], prior=[True]), r"'prior'.*real numbers.*bool"),
+    ("with-prior-strings", lambda: HypothesisSpace.from_signs([[[1, -1]]]).with_prior(["1.0"]),
+     r"'prior' parameter of HypothesisSpace.with_prior must hold real numbers"),
 ]
 
 

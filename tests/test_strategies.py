@@ -18,7 +18,7 @@ from gbs_theory.strategies.gbs import one_neighbour_pairs
 from gbs_theory.strategies.iqbc import vote_entropy
 from gbs_theory.strategies.reward_queries import answer_information, group_separation
 
-from .strategies import hypothesis_spaces, seeds
+from .strategies import hypothesis_spaces, posteriors, real_arrays, seeds, stochastic_matrices
 
 
 def _space(actions, prior=None, n_actions=3):
@@ -113,11 +113,9 @@ def test_vote_entropy_with_approval_votes():
                                [[np.log(2), 0.0, -(2 / 3 * np.log(2 / 3) + 1 / 3 * np.log(1 / 3))]])
 
 
-def _random_problem(seed, X=4, A=3, K=12):
-    rng = np.random.default_rng(seed)
-    P = rng.random((A, X, X)) ** 3
-    P /= P.sum(axis=2, keepdims=True)
-    R = rng.random((K, X)) * (rng.random((K, X)) < 0.6)
+def _random_problem(data, X=4, A=3, K=12):
+    P = data.draw(stochastic_matrices(A, X, sparse_rows=False))
+    R = data.draw(real_arrays((K, X), 0.0, 1.0))
     R[:, 0] = 0.1
     return make_problem("random", FiniteMDP(P, 0.9), R, prior=np.full(K, 1 / K), true_reward_index=0,
                         noise=NoiseModel.aggregated(0.8, n_actions=A), description="test")
@@ -148,14 +146,14 @@ def _emg_by_definition(problem, belief, noise):
 
 
 @settings(max_examples=8)
-@given(seed=seeds)
-def test_emg_gains_match_their_definition(seed):
-    problem = _random_problem(seed)
+@given(data=st.data())
+def test_emg_gains_match_their_definition(data):
+    problem = _random_problem(data)
     emg = EMG().bind(problem, problem.noise)
     belief = Belief(problem.hypotheses)
-    rng = np.random.default_rng(seed)
     for _ in range(2):
-        belief = belief.update(int(rng.integers(problem.hypotheses.n_cells)), int(rng.integers(3)), problem.noise)
+        cell = data.draw(st.integers(0, problem.hypotheses.n_cells - 1))
+        belief = belief.update(cell, data.draw(st.integers(0, 2)), problem.noise)
     gains = emg.gains(belief.batch)[0]
     np.testing.assert_allclose(gains, _emg_by_definition(problem, belief, problem.noise), atol=1e-8)
     assert (gains >= -1e-9).all()
@@ -246,15 +244,15 @@ def test_reward_queries_pick_the_separating_state():
         RewardQueries().select(Belief(hs), 0)
 
 
-@given(hs=hypothesis_spaces(), seed=seeds)
-def test_rows_do_not_depend_on_their_batch(hs, seed):
-    rng = np.random.default_rng(seed)
-    p = rng.dirichlet(np.ones(hs.n_hypotheses), size=3)
-    batch = Beliefs(hs, np.log(p))
+@given(hs=hypothesis_spaces(), seed=seeds, data=st.data())
+def test_rows_do_not_depend_on_their_batch(hs, seed, data):
+    # The batch holds exactly the rows the single beliefs hold (normalised as Belief normalises them).
+    rows = [Belief(hs, p) for p in data.draw(posteriors(3, hs.n_hypotheses))]
+    batch = Beliefs(hs, np.concatenate([b.batch.log_probabilities for b in rows]))
     for s in (GBS(version=1), GBS(version=2), GBS(version=3), IQBC(), IQBC(committee="sampled"),
               IQBC(votes="normalised"), RandomQueries()):
         together = s.select_batch(batch, [np.random.default_rng([seed, t]) for t in range(3)]).index
-        alone = [s.select(Belief(hs, p[t]), np.random.default_rng([seed, t])).index for t in range(3)]
+        alone = [s.select(rows[t], np.random.default_rng([seed, t])).index for t in range(3)]
         np.testing.assert_array_equal(together, alone)
 
 
@@ -275,6 +273,33 @@ BAD = [
     ("emg-unbound", lambda: EMG().select(_B, 0), "EMG\\(\\).bind"),
     ("not-a-belief", lambda: GBS().select(np.ones(4), 0), "'belief' parameter of GBS-v1.select"),
     ("rngs-length", lambda: GBS().select_batch(_B.batch, []), "'rngs' parameter"),
+    ("gbs-version-float", lambda: GBS(version=1.0), "^The 'version' parameter of GBS must be a integer; got 1.0 "
+                                                    "instead.$"),
+    ("gbs-version-bool", lambda: GBS(version=True), "^The 'version' parameter of GBS must be a integer; got True"),
+    ("gbs-threshold-list", lambda: GBS(threshold=["c_t"]), "^The 'threshold' parameter of GBS must be one of "
+                                                           "\\('c_t', 'c_star'\\); got \\['c_t'\\] instead.$"),
+    ("gbs-dtype", lambda: GBS(dtype=np.int64), "^The 'dtype' parameter of GBS must be numpy.float32 or "
+                                               "numpy.float64; got <class 'numpy.int64'> instead.$"),
+    ("iqbc-size-float", lambda: IQBC(committee_size=20.0), "'committee_size' parameter of IQBC must be a integer; "
+                                                           "got 20.0"),
+    ("iqbc-dtype", lambda: IQBC(dtype="float16"), "'dtype' parameter of IQBC must be numpy.float32 or"),
+    ("random-over", lambda: RandomQueries(over=None), "^The 'over' parameter of RandomQueries must be one of "
+                                                      "\\('states', 'cells'\\); got None instead.$"),
+    ("reward-dtype", lambda: RewardQueries(dtype=int), "'dtype' parameter of RewardQueries must be numpy.float32"),
+    ("emg-mdp", lambda: EMG(mdp="grid"), "^The 'mdp' parameter of EMG must be a FiniteMDP; got an object of type "
+                                         "str instead.$"),
+    ("emg-noise", lambda: EMG(noise=0.1), "^The 'noise' parameter of EMG must be a NoiseModel; got an object of "
+                                          "type float instead.$"),
+    ("rngs-not-generators", lambda: GBS().select_batch(_B.batch, [0]),
+     "^The 'rngs' parameter of GBS-v1.select_batch must hold numpy.random.Generator objects \\(build them with "
+     "numpy.random.default_rng\\); got an object of type int at index 0 instead.$"),
+    ("rngs-not-a-sequence", lambda: GBS().select_batch(_B.batch, np.random.default_rng(0)),
+     "'rngs' parameter of GBS-v1.select_batch must be a sequence of numpy.random.Generator objects"),
+    *[(f"select-rng-{label}", lambda rng=rng: GBS().select(_B, rng),
+       f"^The 'rng' parameter of GBS-v1.select must be None, a non-negative integer seed, a sequence of them, or a "
+       f"numpy.random SeedSequence, BitGenerator or Generator; got {shown} instead.$")
+      for label, rng, shown in (("string", "abc", "'abc'"), ("float", 1.5, "1.5"), ("negative", -1, "-1"),
+                                ("bool", True, "True"))],
 ]
 
 
@@ -282,30 +307,6 @@ BAD = [
 def test_bad_inputs(call, message):
     with pytest.raises(InvalidInputError, match=message):
         call()
-
-
-@settings(max_examples=10)
-@given(seed=seeds)
-def test_policy_values_solve_the_bellman_equation(seed):
-    from gbs_theory.strategies.emg import policy_values
-
-    rng = np.random.default_rng(seed)
-    X, A = 6, 3
-    P = rng.random((A, X, X)) * (rng.random((A, X, X)) < 0.5)
-    P[:, :, 0] += 1e-3
-    P /= P.sum(axis=2, keepdims=True)
-    nxt = rng.integers(X, size=(X, A))
-    R = rng.normal(size=(2, X, A))
-    pis = rng.integers(A, size=(3, X))
-    import scipy.sparse as sp
-
-    sparse = FiniteMDP([sp.csr_array(P[a]) for a in range(A)], 0.9)
-    for mdp in (FiniteMDP(P, 0.9), sparse, FiniteMDP.from_next_state(nxt, 0.9)):
-        Pd = mdp.dense_transitions()
-        V = policy_values(mdp, np.broadcast_to(R[:, None], (2, 3, X, A)), pis)
-        for p, pi in enumerate(pis):
-            v = V[:, p]
-            np.testing.assert_allclose(v, R[:, np.arange(X), pi] + 0.9 * v @ Pd[pi, np.arange(X)].T, atol=1e-9)
 
 
 def test_gbs_v1_repaired_computes_c_star_when_not_given():
