@@ -1,13 +1,84 @@
-"""The ``gbs-theory`` command."""
+"""The ``gbs-theory`` command: describe a domain, report theory against empirics, redraw the paper's figures."""
 
 import argparse
+import math
 import sys
 
 from . import __version__
 from .domains import DOMAINS, get_domain
-from .report.paper_figures import PAPER_FIGURES
+from .errors import InvalidInputError, SolverError
+from .report import PAPER_FIGURES, build_figures, build_report
+from .report.cache import CACHE_LOCATION
+from .report.domain_report import DEFAULT_VERDICT_BUDGET
 
-__all__ = ["main"]
+__all__ = ["main", "build_parser", "EXIT_USAGE", "EXIT_SOLVER"]
+
+EXIT_USAGE = 2
+"""Exit status of a user's mistake: a bad option value, an unwritable folder, an input the library refuses."""
+
+EXIT_SOLVER = 3
+"""Exit status when a numerical procedure (e.g. the coherence LP) cannot reach a certified answer."""
+
+_EPILOG = f"""\
+exit status: 0 success; {EXIT_USAGE} a mistake in the command (the message names the option, the value and
+the rule), found before any long computation; {EXIT_SOLVER} a solver could not reach a certified answer
+(SolverError); 130 interrupted."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr (``prog: error: --option: ...``), exit status 2."""
+
+    def error(self, message):
+        if message.startswith("argument "):
+            message = message[len("argument "):]
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _integer(low, rule):
+    def parse(text):
+        try:
+            value = int(text, 10)
+        except ValueError:
+            value = None
+        if value is None or value < low:
+            raise argparse.ArgumentTypeError(f"must be {rule}; got {text!r}")
+        return value
+    return parse
+
+
+_positive = _integer(1, "a positive integer")
+_count = _integer(0, "a non-negative integer")
+_seed = _integer(0, "a non-negative integer (a random seed)")
+_instances = _integer(0, "a non-negative integer (a number of instances; 0 skips the verdicts)")
+
+
+def _beta_hat(text):
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not 0 < value < 1:
+        raise argparse.ArgumentTypeError(f"must be a number with 0 < betahat < 1; got {text!r}")
+    return value
+
+
+def _one_of(options, what):
+    def parse(text):
+        if text not in options:
+            raise argparse.ArgumentTypeError(f"must be {what} among {', '.join(options)}; got {text!r}")
+        return text
+    return parse
+
+
+_domain = _one_of(sorted(DOMAINS), "a domain")
+_figure = _one_of([f.number for f in PAPER_FIGURES], "a figure number")
+
+
+def _options(args):
+    """The build function's keyword arguments of the options every long command shares."""
+    return {"n_trials": args.trials, "n_steps": args.steps, "seed": args.seed, "use_cache": not args.no_cache,
+            "cache_dir": args.cache_dir, "progress": not args.quiet,
+            "command": "gbs-theory " + " ".join(args.argv)}
 
 
 def _describe(args):
@@ -29,19 +100,9 @@ def _describe(args):
     return 0
 
 
-def _positive(text):
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer; got {text!r}")
-    return value
-
-
 def _report(args):
-    from .report import build_report
-
-    result = build_report(args.domain, args.out, n_trials=args.trials, n_steps=args.steps, seed=args.seed,
-                          use_cache=not args.no_cache, beta_hat="default" if args.beta_hat is None else args.beta_hat,
-                          verdict_budget=args.verdict_budget, command="gbs-theory " + " ".join(args.argv))
+    result = build_report(args.domain, args.out, beta_hat="default" if args.beta_hat is None else args.beta_hat,
+                          verdict_budget=args.verdict_budget, **_options(args))
     total = sum(result.timings.values())
     print(f"wrote {result.html} and {result.markdown} ({total:.1f} s)")
     for section in result.sections:
@@ -51,57 +112,107 @@ def _report(args):
 
 
 def _figures(args):
-    from .report import build_figures
-
-    result = build_figures(args.out, n_trials=args.trials, n_problems=args.mdps, n_steps=args.steps, seed=args.seed,
-                           use_cache=not args.no_cache, only=args.only, command="gbs-theory " + " ".join(args.argv))
+    result = build_figures(args.out, n_problems=args.mdps, only=args.only, **_options(args))
     print(f"wrote {result.html} and {result.markdown}")
     print(result.summary)
     return 0
 
 
+def _add_common(parser, *, steps_help, steps_default):
+    parser.add_argument("--trials", type=_positive, default=200, metavar="N",
+                        help="Monte-Carlo trials per learner (default 200)")
+    parser.add_argument("--steps", type=_positive, default=steps_default, metavar="N", help=steps_help)
+    parser.add_argument("--seed", type=_seed, default=0, metavar="N", help="random seed, >= 0 (default 0)")
+    parser.add_argument("--cache-dir", default=None, metavar="DIR",
+                        help=f"cache folder (default: {CACHE_LOCATION}). Results are keyed by "
+                             "their parameters and a hash of the package's source, so edited code never reads "
+                             "back stale results")
+    parser.add_argument("--no-cache", action="store_true", help="recompute every stage instead of reading the cache")
+    parser.add_argument("--quiet", action="store_true", help="no progress output on stderr")
+
+
 def build_parser():
-    parser = argparse.ArgumentParser(prog="gbs-theory", description=__doc__)
+    """The ``gbs-theory`` argument parser (subcommands ``describe``, ``report``, ``figures``)."""
+    parser = _Parser(prog="gbs-theory", description=__doc__, epilog=_EPILOG,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"gbs-theory {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
-    describe = sub.add_parser("describe", help="summarise a domain's hypothesis space")
-    describe.add_argument("--domain", default="chain", choices=sorted(DOMAINS))
-    describe.add_argument("--seed", type=int, default=0)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    domains = ", ".join(sorted(DOMAINS))
+
+    def command(name, help_text):
+        return sub.add_parser(name, help=help_text, description=help_text, epilog=_EPILOG,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
+
+    describe = command("describe", "summarise a domain's hypothesis space")
+    describe.add_argument("--domain", type=_domain, default="chain", metavar="NAME",
+                          help=f"one of {domains} (default chain)")
+    describe.add_argument("--seed", type=_seed, default=0, metavar="N", help="random seed, >= 0 (default 0)")
+    describe.add_argument("--quiet", action="store_true", help="accepted for symmetry: describe shows no progress")
     describe.set_defaults(func=_describe)
 
-    report = sub.add_parser("report", help="theory against empirics for one domain: HTML and Markdown report")
-    report.add_argument("--domain", default="chain", choices=sorted(DOMAINS))
-    report.add_argument("--out", default=None, help="output folder (default: a folder named after the domain)")
-    report.add_argument("--trials", type=_positive, default=200, help="Monte-Carlo trials per learner")
-    report.add_argument("--steps", type=_positive, default=100, help="queries per trial")
-    report.add_argument("--seed", type=int, default=0)
-    report.add_argument("--beta-hat", type=float, default=None,
-                        help="the learner's betahat (default: 0.25 for the chain world, else the domain's own)")
-    report.add_argument("--verdict-budget", type=float, default=20.0,
-                        help="seconds for the proofs-check verdicts on the report's statements (default 20)")
-    report.add_argument("--no-cache", action="store_true", help="recompute every stage instead of reading the cache")
+    report = command("report", "theory against empirics for one domain: HTML and Markdown report")
+    report.add_argument("--domain", type=_domain, default="chain", metavar="NAME",
+                        help=f"one of {domains} (default chain)")
+    report.add_argument("--out", default=None, metavar="DIR",
+                        help="output folder, created if needed (default: a folder named after the domain)")
+    _add_common(report, steps_help="queries per trial (default 100)", steps_default=100)
+    report.add_argument("--beta-hat", type=_beta_hat, default=None, metavar="B",
+                        help="the learner's betahat, 0 < B < 1 (default: 0.25 for the chain world, else the "
+                             "domain's own)")
+    report.add_argument("--verdict-budget", type=_instances, default=DEFAULT_VERDICT_BUDGET, metavar="N",
+                        help="instances proofs-check evaluates for the verdicts on the report's statements "
+                             f"(default {DEFAULT_VERDICT_BUDGET}, about 20 s; 0 skips them)")
     report.set_defaults(func=_report)
 
-    figures = sub.add_parser("figures", help="regenerate the paper's Figures 1-4, 8, 10 and 11")
-    figures.add_argument("--out", default="figures", help="output folder (default: ./figures)")
-    figures.add_argument("--trials", type=_positive, default=200, help="Monte-Carlo trials per learner and MDP")
-    figures.add_argument("--mdps", type=_positive, default=10, help="random MDPs per size (the paper: 10)")
-    figures.add_argument("--steps", type=_positive, default=None,
-                         help="cap on the queries per trial (default: each figure's own, 50 or 100)")
-    figures.add_argument("--seed", type=int, default=0)
-    figures.add_argument("--only", choices=[f.number for f in PAPER_FIGURES], nargs="+", default=None,
-                         metavar="FIGURE", help="regenerate only these figures (e.g. 1 3 8)")
-    figures.add_argument("--no-cache", action="store_true", help="recompute every run instead of reading the cache")
+    figures = command("figures", "regenerate the paper's Figures 1-4, 8, 10 and 11")
+    figures.add_argument("--out", default="figures", metavar="DIR", help="output folder (default: ./figures)")
+    _add_common(figures, steps_default=None,
+                steps_help="cap on the queries per trial (default: each figure's own, 50 or 100)")
+    figures.add_argument("--mdps", type=_positive, default=10, metavar="N",
+                         help="random MDPs per size (the paper: 10)")
+    figures.add_argument("--only", type=_figure, nargs="+", default=None, metavar="FIGURE",
+                         help=f"regenerate only these figures, among {', '.join(f.number for f in PAPER_FIGURES)} (e.g. 1 3 8)")
     figures.set_defaults(func=_figures)
-
     return parser
 
 
+_OPTION_OF = {"n_trials": "--trials", "n_steps": "--steps", "seed": "--seed", "beta_hat": "--beta-hat",
+              "verdict_budget": "--verdict-budget", "out": "--out", "cache_dir": "--cache-dir",
+              "n_problems": "--mdps", "only": "--only", "problem": "--domain"}
+"""The option of each build function argument, to name it in an error message."""
+
+
+def _option_named(message):
+    """The ``--option`` an InvalidInputError message of a build function is about, or None."""
+    for name, option in _OPTION_OF.items():
+        if message.startswith(f"The '{name}' parameter of build_"):
+            return option
+    return None
+
+
+def _one_line(error):
+    return " ".join(str(error).split())
+
+
 def main(argv=None):
+    """Run the command; returns the exit status (0, or :data:`EXIT_USAGE`, :data:`EXIT_SOLVER`, 130)."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
     args.argv = argv
-    return args.func(args)
+    prog = f"gbs-theory {args.command}"
+    try:
+        return args.func(args)
+    except InvalidInputError as e:
+        option = _option_named(str(e))
+        print(f"{prog}: error: {option + ': ' if option else ''}{_one_line(e)}", file=sys.stderr)
+        return EXIT_USAGE
+    except SolverError as e:
+        print(f"{prog}: solver failure: {_one_line(e)}", file=sys.stderr)
+        return EXIT_SOLVER
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

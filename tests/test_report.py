@@ -5,6 +5,7 @@ import os
 import shutil
 import subprocess
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,9 +14,10 @@ from matplotlib.collections import PathCollection
 from gbs_theory.domains.chain import chain_world
 from gbs_theory.errors import InvalidInputError
 from gbs_theory.report import build_figures, build_report
-from gbs_theory.report.cache import Cache, cache_key
-from gbs_theory.report.document import Figure, Paragraph, Section, Table, fmt, unavailable
-from gbs_theory.report.domain_report import _optional
+from gbs_theory.report import cache as cache_module
+from gbs_theory.report.cache import Cache, cache_key, code_hash, source_hash
+from gbs_theory.report.document import Figure, Paragraph, Section, Table, fmt
+from gbs_theory.report.domain_report import problem_fingerprint
 from gbs_theory.report.figures import curves_figure, read_table, write_figure, write_table
 from gbs_theory.report.render import to_html, to_markdown
 
@@ -27,7 +29,7 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 def report(tmp_path_factory):
     root = tmp_path_factory.mktemp("report")
     result = build_report("chain", root / "chain", n_trials=20, n_steps=15, seed=3, domain_params={"n_states": 8},
-                          cache_dir=root / "cache", progress=False, verdict_budget=1.0)
+                          cache_dir=root / "cache", progress=False, verdict_budget=1)
     return result, root
 
 
@@ -40,8 +42,8 @@ def test_every_section_is_rendered_in_both_pages(report):
         assert f'<section id="{s.key}"' in html
         assert f"## {s.title}" in md
         assert s.blocks, f"section {s.key} is empty"
-        if not s.available:
-            assert "Not available yet" in md.split(f"## {s.title}")[1]
+        assert s.available
+    assert "not available" not in md.lower()
 
 
 def test_problem_section_reports_the_chain_space(report):
@@ -105,32 +107,23 @@ def test_data_files_reproduce_the_plotted_numbers(report):
 
 def test_neighbor_graph_data_is_the_chain_path(report):
     result, _ = report
-    if _optional("neighborhood")[0] is None:
-        assert "Neighbourhoods: not available yet" in result.markdown.read_text()
-        return
     drawing = json.loads((result.out / "data" / "neighbor_graph.json").read_text())
     assert sorted((e["u"], e["v"], e["distance"]) for e in drawing["edges"]) == [(i, i + 1, 1) for i in range(7)]
 
 
 def test_second_report_reads_the_cache_and_no_cache_recomputes(report, tmp_path):
     result, root = report
-    again = build_report("chain", tmp_path / "again", n_trials=20, n_steps=15, seed=3, verdict_budget=1.0,
+    again = build_report("chain", tmp_path / "again", n_trials=20, n_steps=15, seed=3, verdict_budget=1,
                          domain_params={"n_states": 8}, cache_dir=root / "cache", progress=False)
-    structure_cached = any(_optional(m)[0] is not None for m in ("neighborhood", "coherence"))
     stages = {s["stage"]: s["cache"] for s in json.loads(again.metadata.read_text())["stages"]}
-    assert stages["problem"] == "read back" and stages["structure"] == ("read back" if structure_cached else "-")
-    if _optional("proofs_check.registry", "run_checks")[0] is not None:
-        assert stages["verdicts"] == "read back"
-    if _optional("experiment", "run_experiment")[0] is not None:
-        assert stages["runs"] == "read back"
+    assert stages == {"problem": "read back", "structure": "read back", "bounds": "-", "verdicts": "read back",
+                      "runs": "read back", "figures": "-", "pages": "-"}
     assert (tmp_path / "again" / "report.md").read_text().split("## Run metadata")[0] == \
         result.markdown.read_text().split("## Run metadata")[0]
-    forced = build_report("chain", tmp_path / "forced", n_trials=20, n_steps=15, seed=3, verdict_budget=0.0,
+    forced = build_report("chain", tmp_path / "forced", n_trials=20, n_steps=15, seed=3, verdict_budget=0,
                           domain_params={"n_states": 8}, cache_dir=root / "cache", use_cache=False, progress=False)
     stages = {s["stage"]: s["cache"] for s in json.loads(forced.metadata.read_text())["stages"]}
-    assert stages["problem"] == "computed" and stages["structure"] == ("computed" if structure_cached else "-")
-    if _optional("experiment", "run_experiment")[0] is not None:
-        assert stages["runs"] == "computed"
+    assert stages["problem"] == stages["structure"] == stages["runs"] == "computed"
 
 
 def test_verdicts_section_lists_the_checks_of_the_reports_statements(report):
@@ -138,12 +131,10 @@ def test_verdicts_section_lists_the_checks_of_the_reports_statements(report):
 
     result, _ = report
     section = next(s for s in result.sections if s.key == "verdicts")
-    if _optional("proofs_check.registry", "run_checks")[0] is None:
-        assert not section.available
-        return
     (table,) = [b for b in section.blocks if isinstance(b, Table)]
     assert [row[0] for row in table.rows] == list(VERDICT_IDS)
-    assert {row[2] for row in table.rows} <= {"holds", "violated", "holds after repair", "could not run"}
+    assert {row[2] for row in table.rows} <= {"holds", "violated", "holds after repair", "not settled",
+                                              "could not run"}
 
 
 def test_metadata_records_version_seed_parameters_and_stage_times(report):
@@ -183,16 +174,6 @@ window.addEventListener('load', () => {
     assert f'data-images="{n}:{n}"' in dom
 
 
-def test_missing_module_is_reported_not_hidden():
-    mod, why = _optional("no_such_module_here")
-    assert mod is None and why == "`gbs_theory.no_such_module_here` is not available in this version of gbs-theory"
-    mod, why = _optional("noise", "NoiseModel", "no_such_name")
-    assert mod is None and why == "`gbs_theory.noise` does not provide `no_such_name` yet"
-    section = unavailable("x", "X", "gbs_theory.nothing")
-    assert not section.available and "Not available yet" in to_markdown("t", [section])
-    assert 'class="unavailable"' in to_html("t", [section])
-
-
 def test_rendering_escapes_and_formats():
     sections = [Section("s", "A <b> & c", (Paragraph("use `code` and **bold** <x>"),
                                             Table(("a|b", "c"), [("1", "x|y")], caption="cap")))]
@@ -225,6 +206,42 @@ def test_cache_computes_once_per_key_and_recomputes_when_disabled(tmp_path):
     assert Cache(tmp_path, enabled=False).get_or_compute("k", {"a": 1}, compute) == {"n": 3}
     assert Cache(tmp_path).get_or_compute("k", {"a": 1}, compute) == {"n": 3}
     assert cache_key("k", {"a": 1, "b": 2}) == cache_key("k", {"b": 2, "a": 1}) != cache_key("j", {"a": 1, "b": 2})
+
+
+def test_the_cache_key_changes_with_the_code_and_only_with_it(tmp_path, monkeypatch):
+    key = cache_key("k", {"a": 1})
+    assert cache_key("k", {"a": 1}) == key and len(code_hash()) == 64
+    monkeypatch.setattr(cache_module, "code_hash", lambda: "0" * 64)
+    edited = cache_key("k", {"a": 1})
+    assert edited != key and cache_key("k", {"a": 1}) == edited
+    stale = Cache(tmp_path)
+    stale.get_or_compute("k", {"a": 1}, lambda: "old code's result")
+    monkeypatch.setattr(cache_module, "code_hash", lambda: "1" * 64)
+    assert Cache(tmp_path).get_or_compute("k", {"a": 1}, lambda: "new code's result") == "new code's result"
+
+
+def test_source_hash_sees_every_edit_addition_and_rename_of_a_source_file(tmp_path):
+    import gbs_theory
+
+    copy = tmp_path / "gbs_theory"
+    shutil.copytree(Path(gbs_theory.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    original = source_hash([copy])
+    assert source_hash([copy]) == original
+    (copy / "__pycache__").mkdir()
+    (copy / "__pycache__" / "x.pyc").write_bytes(b"compiled")
+    (copy / "notes.txt").write_text("not source")
+    assert source_hash([copy]) == original
+    target = copy / "report" / "cache.py"
+    text = target.read_text()
+    target.write_text(text + "\n# edited\n")
+    assert source_hash([copy]) != original
+    target.write_text(text)
+    assert source_hash([copy]) == original
+    (copy / "report" / "new.py").write_text("")
+    with_new = source_hash([copy])
+    assert with_new != original
+    (copy / "report" / "new.py").rename(copy / "report" / "renamed.py")
+    assert source_hash([copy]) not in (original, with_new)
 
 
 def test_cache_directory_is_emptied_when_disabled(tmp_path):
@@ -304,19 +321,74 @@ def test_figure3_times_every_learner_on_every_size(tmp_path):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"domain": "nowhere"}, "The 'domain' parameter of build_report must be one of"),
+    ({"problem": "nowhere"}, "The 'problem' parameter of build_report must be a Problem or a domain name among"),
+    ({"problem": 3}, "The 'problem' parameter of build_report must be a Problem or a domain name among"),
     ({"n_trials": 0}, "The 'n_trials' parameter of build_report must satisfy 1 <= n_trials; got 0 instead."),
     ({"n_steps": 2.5}, "The 'n_steps' parameter of build_report must be a integer; got 2.5 instead."),
     ({"seed": -1}, "The 'seed' parameter of build_report must satisfy 0 <= seed; got -1 instead."),
     ({"delta": 1.0}, "The 'delta' parameter of build_report must satisfy 0.0 < delta < 1.0; got 1.0 instead."),
-    ({"verdict_budget": -1.0}, "The 'verdict_budget' parameter of build_report must satisfy 0.0 <= verdict_budget"),
-    ({"beta_hat": 1.5}, "The 'beta_hat' parameter of build_report must satisfy 0.0 <= beta_hat <= 1.0; got 1.5"),
-], ids=["domain", "n_trials", "n_steps", "seed", "delta", "verdict_budget", "beta_hat"])
+    ({"verdict_budget": -1}, "The 'verdict_budget' parameter of build_report must satisfy 0 <= verdict_budget; "
+                             "got -1 instead."),
+    ({"verdict_budget": 20.0}, "The 'verdict_budget' parameter of build_report must be a integer; got 20.0"),
+    ({"beta_hat": 1.5}, "The 'beta_hat' parameter of build_report must satisfy 0.0 < beta_hat < 1.0; got 1.5"),
+    ({"beta_hat": 0.0}, "The 'beta_hat' parameter of build_report must satisfy 0.0 < beta_hat < 1.0; got 0.0"),
+    ({"beta_hat": float("nan")}, "The 'beta_hat' parameter of build_report must be finite; got nan"),
+    ({"domain_params": {"n_states": 4}, "problem": chain_world(4, rng=0)},
+     "The 'domain_params' parameter of build_report must be empty when a Problem is given"),
+], ids=["domain", "not-a-name", "n_trials", "n_steps", "seed", "delta", "verdict_budget", "verdict_budget-float",
+        "beta_hat", "beta_hat-0", "beta_hat-nan", "domain_params-with-problem"])
 def test_build_report_rejects_bad_input(kwargs, message, tmp_path):
     with pytest.raises(InvalidInputError) as exc:
         build_report(**{"out": tmp_path, "cache_dir": tmp_path, "progress": False, **kwargs})
     assert str(exc.value).startswith(message)
     assert not (tmp_path / "report.html").exists()
+
+
+@pytest.mark.parametrize("out, message", [
+    ("a-file", "The 'out' parameter of build_report must be a folder (it is created if missing); got "),
+    ("a-file/sub", "The 'out' parameter of build_report must be a folder where files can be written; got "),
+    ("/proc/x", "The 'out' parameter of build_report must be a folder where files can be written; got '/proc/x' "),
+])
+def test_build_report_checks_its_folder_before_computing(out, message, tmp_path, monkeypatch):
+    from gbs_theory.report import domain_report
+
+    def never(*args, **kwargs):
+        raise AssertionError("computed before checking the output folder")
+
+    monkeypatch.setattr(domain_report, "get_domain", never)
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a-file").write_text("")
+    with pytest.raises(InvalidInputError) as exc:
+        build_report(out=out, cache_dir=tmp_path / "cache", progress=False)
+    assert str(exc.value).startswith(message)
+
+
+def test_build_report_accepts_a_problem_built_in_python(tmp_path):
+    from gbs_theory import FiniteMDP, NoiseModel, make_problem
+
+    # A 3-state chain, two actions (left, right), the expert's reward at the right end.
+    mdp = FiniteMDP.from_next_state(np.array([[0, 1], [0, 2], [1, 2]]), gamma=0.9)
+    rewards = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.2]])
+    problem = make_problem("tiny chain", mdp, rewards, np.full(3, 1 / 3), 0,
+                           NoiseModel.per_action(beta_star=0.1, n_actions=2), "Three states, reward at one end.")
+    result = build_report(problem, tmp_path / "tiny", n_trials=5, n_steps=4, verdict_budget=0,
+                          cache_dir=tmp_path / "cache", progress=False)
+    md = result.markdown.read_text()
+    assert md.startswith("# gbs-theory report: tiny chain")
+    assert "Three states, reward at one end." in md
+    rows = dict(next(b for b in result.sections[0].blocks if isinstance(b, Table)).rows)
+    assert rows["states |X|"] == "3" and rows["hypotheses |H| (identical greedy policies merged)"] == str(
+        problem.hypotheses.n_hypotheses)
+    meta = json.loads(result.metadata.read_text())
+    assert meta["parameters"]["problem"].startswith("tiny chain (given as a Problem, fingerprint ")
+    again = build_report(problem, tmp_path / "again", n_trials=5, n_steps=4, verdict_budget=0,
+                         cache_dir=tmp_path / "cache", progress=False)
+    stages = {s["stage"]: s["cache"] for s in json.loads(again.metadata.read_text())["stages"]}
+    assert stages["structure"] == stages["runs"] == "read back"
+    other = make_problem("tiny chain", mdp, rewards, np.full(3, 1 / 3), 1,
+                         NoiseModel.per_action(beta_star=0.1, n_actions=2), "Three states, reward at one end.")
+    assert problem_fingerprint(other) != problem_fingerprint(problem)
+    assert problem_fingerprint(chain_world(4, rng=0)) == problem_fingerprint(chain_world(4, rng=0))
 
 
 @pytest.mark.parametrize("kwargs, message", [

@@ -1,12 +1,20 @@
-"""A disk cache for the expensive stages of a report, keyed by their parameters.
+"""A disk cache for the expensive stages of a report, keyed by their parameters and by the code.
 
-Hypothesis spaces, coherence LPs and Monte-Carlo runs are pure functions of their
-parameters (domain, seed, noise, trial counts, ...), so their results are stored under a
-hash of those parameters and of the package version. A second report of the same domain
-then reads them back in seconds. The location is ``$GBS_THEORY_CACHE`` if set, else
-``$XDG_CACHE_HOME/gbs-theory`` (default ``~/.cache/gbs-theory``).
+Hypothesis spaces, coherence LPs, verdicts and Monte-Carlo runs are pure functions of their
+parameters (domain, seed, noise, trial counts, ...) *and of the code that computes them*.
+So a result is stored under a hash of three things: its kind, its parameters, and
+:func:`code_hash`, a hash of every source file of the ``gbs_theory`` and ``proofs_check``
+packages. Editing any of those files changes every key, so a report never reads back a
+result that older code computed; a second report with the same code and parameters reads
+its results back in seconds.
+
+Location: the folder given by ``--cache-dir DIR`` (``cache_dir=`` in Python), else
+``$GBS_THEORY_CACHE`` if set, else ``$XDG_CACHE_HOME/gbs-theory`` (default
+``~/.cache/gbs-theory``). Results of older code are never read again and can be deleted
+with the folder at any time; ``--no-cache`` recomputes (and stores) every stage.
 """
 
+import functools
 import hashlib
 import json
 import os
@@ -15,27 +23,57 @@ import shutil
 import tempfile
 from pathlib import Path
 
-__all__ = ["Cache", "default_cache_dir", "cache_key"]
+__all__ = ["Cache", "default_cache_dir", "cache_key", "code_hash", "source_hash", "CACHE_LOCATION"]
+
+CACHE_LOCATION = "$GBS_THEORY_CACHE if set, else $XDG_CACHE_HOME/gbs-theory (by default ~/.cache/gbs-theory)"
+"""Where the cache lives unless a folder is given (the commands' ``--help`` prints it)."""
 
 
 def default_cache_dir():
-    """The cache folder: ``$GBS_THEORY_CACHE``, else ``$XDG_CACHE_HOME/gbs-theory``."""
+    """The cache folder: ``$GBS_THEORY_CACHE``, else ``$XDG_CACHE_HOME/gbs-theory`` (``~/.cache/gbs-theory``)."""
     if os.environ.get("GBS_THEORY_CACHE"):
         return Path(os.environ["GBS_THEORY_CACHE"])
     base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
     return Path(base) / "gbs-theory"
 
 
-def cache_key(kind, params):
-    """A stable hexadecimal key for ``(kind, params)``; ``params`` must be JSON-able (numbers, str, lists, dicts)."""
-    from .. import __version__
+def source_hash(roots):
+    """A SHA-256 hex digest of every ``*.py`` file under the folders ``roots``.
 
-    text = json.dumps({"kind": kind, "params": params, "version": __version__}, sort_keys=True)
+    Files are taken in the order of their paths relative to each root's parent (e.g.
+    ``gbs_theory/report/cache.py``), and both that path and the file's bytes enter the
+    hash, so renaming, adding, removing or editing a file changes it.
+    """
+    digest = hashlib.sha256()
+    files = sorted((path.relative_to(Path(root).parent).as_posix(), path)
+                   for root in roots for path in Path(root).rglob("*.py"))
+    for relative, path in files:
+        digest.update(relative.encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+@functools.cache
+def code_hash():
+    """:func:`source_hash` of the ``gbs_theory`` and ``proofs_check`` packages, computed once per process."""
+    import gbs_theory
+    import proofs_check
+
+    return source_hash([Path(gbs_theory.__file__).parent, Path(proofs_check.__file__).parent])
+
+
+def cache_key(kind, params):
+    """A stable hexadecimal key for ``(kind, params)`` under the current code (:func:`code_hash`).
+
+    ``params`` must be JSON-able (numbers, str, lists, dicts); the order of dict keys does
+    not matter.
+    """
+    text = json.dumps({"kind": kind, "params": params, "code": code_hash()}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
 class Cache:
-    """Pickled results on disk, keyed by ``(kind, params)``.
+    """Pickled results on disk, keyed by ``(kind, params)`` and the code (:func:`cache_key`).
 
     Parameters
     ----------

@@ -3,13 +3,11 @@
 A report is a list of :class:`Section`; each section holds blocks (paragraphs, tables,
 figures). :mod:`gbs_theory.report.render` turns the same document
 into a self-contained HTML page and a Markdown page, so the two always say the same.
-A section whose library module is not there yet is built by :func:`unavailable` and says
-so, instead of showing made-up numbers.
 """
 
 from dataclasses import dataclass, field
 
-__all__ = ["Paragraph", "Table", "Figure", "Section", "unavailable", "fmt"]
+__all__ = ["Paragraph", "Table", "Figure", "Section", "fmt"]
 
 
 @dataclass(frozen=True)
@@ -77,21 +75,14 @@ class Section:
     blocks : tuple
         Paragraphs, tables and figures, in order.
     available : bool
-        False when the library module this section formats does not exist yet.
+        False when the section's computation was skipped on request (e.g. a verdict budget
+        of 0); its text then says so.
     """
 
     key: str
     title: str
     blocks: tuple = ()
     available: bool = True
-
-
-def unavailable(key, title, module, reason=None):
-    """A section that states that the library part it needs is not available yet."""
-    why = reason or f"`{module}` is not available in this version of gbs-theory"
-    return Section(key, title, (Paragraph(f"Not available yet: {why}, so this section is left empty rather "
-                                          "than filled with numbers that the library did not compute."),),
-                   available=False)
 
 
 def fmt(value, digits=4):

@@ -8,9 +8,9 @@ cached on disk by its parameters (:mod:`gbs_theory.report.cache`), and writes a 
 Stages: the problem (MDP, rewards, hypothesis space); its structure (neighbour graph,
 neighborliness, coherence ``c*``); the bounds (``epsilon``, ``lambda``, Theorem 2,
 Corollary 1, the conditions of every statement); the verdicts of ``proofs_check`` on
-those statements; the Monte-Carlo runs; the figures; the pages. A stage whose library
-module does not exist yet yields a section that says so; a warning the library issues is
-shown in the section it concerns.
+those statements; the Monte-Carlo runs; the figures; the pages. A warning the library
+issues is shown in the section it concerns. Every argument and both folders (output and
+cache) are checked before the first stage, so a mistake costs no computation.
 
 The noise of the report. The paper's experiments use an exact noise model
 (``betahat = beta*``), under which ``epsilon = 0`` and Theorem 2 says nothing (claim 4).
@@ -21,32 +21,60 @@ beside it. Other domains keep their own (exact) noise unless ``beta_hat`` is giv
 """
 
 import dataclasses
-import datetime
-import importlib
+import hashlib
 import json
 import numbers
-import platform
-import sys
+import re
 import time
 import warnings
 from pathlib import Path
 
+import networkx as nx
 import numpy as np
 from tqdm import tqdm
 
+from proofs_check.registry import run_checks
+
+from .. import bounds as bounds_module
 from .._validation import check_scalar, fail
+from ..coherence import coherence
 from ..domains import DOMAINS, get_domain
+from ..experiment import run_experiment
+from ..neighborhood import neighbor_graph, neighborliness
 from ..noise import NoiseModel
+from ..problem import Problem
+from ..strategies import GBS, IQBC, RandomQueries
 from . import sections
 from .cache import Cache
-from .document import Paragraph, Section, unavailable
-from .figures import curves_figure, error_bound_figure, neighbor_graph_figure, write_figure
+from .document import Paragraph, Section
+from .figures import (
+    curves_figure,
+    error_bound_figure,
+    neighbor_graph_figure,
+    write_figure,
+)
+from .folders import writable_folder
+from .metadata import run_metadata
 from .render import to_html, to_markdown
 
-__all__ = ["build_report", "ReportResult", "REPORT_BETA_HAT"]
+__all__ = ["build_report", "ReportResult", "REPORT_BETA_HAT", "DEFAULT_VERDICT_BUDGET", "VERDICT_IDS"]
 
 REPORT_BETA_HAT = {"chain": 0.25}
 """The learner's ``betahat`` of each domain's default report when it differs from the domain's own noise."""
+
+DEFAULT_VERDICT_BUDGET = 300
+"""Instances given to ``proofs_check`` for the report's verdicts (about 20 s on one core)."""
+
+VERDICT_IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "eq9",
+               "claim2", "claim3", "claim4", "claim5", "claim6", "claim9")
+"""The ``proofs_check`` statements and claims that bear on what a domain report shows."""
+
+GRAPH_MAX_CELLS = 80
+"""Largest number of cells for which the 1-neighbour graph is drawn (beyond it, nobody can read it)."""
+
+EXACT_LABEL = "GBS-IRL v1, exact model (betahat = beta*)"
+ERROR_TITLE = "Theorem 2 against the empirical error"
+LEARNING_TITLE = "Policy accuracy and value loss"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,6 +107,30 @@ class ReportResult:
     summary: str
 
 
+@dataclasses.dataclass(frozen=True)
+class Outcome:
+    """The result of one library call of a stage, with the warnings it issued.
+
+    Attributes
+    ----------
+    value : object
+        The library's result.
+    warnings : tuple of str
+        The warnings the call issued (shown in the report rather than hidden).
+    """
+
+    value: object
+    warnings: tuple = ()
+
+
+def _capture(compute):
+    """``compute()`` as an :class:`Outcome` holding the warnings it issued."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        value = compute()
+    return Outcome(value=value, warnings=tuple(f"{w.category.__name__}: {w.message}" for w in caught))
+
+
 class _Stages:
     """Wall time and cache use of each stage, with a progress bar over the stages."""
 
@@ -102,23 +154,33 @@ class _Stages:
         self.bar.close()
 
 
-def _optional(module, *names):
-    """``(module, None)`` if ``gbs_theory.<module>`` (or ``proofs_check...``) exists with ``names``, else ``(None, reason)``.
+def problem_fingerprint(problem):
+    """A SHA-256 hex digest of what defines a :class:`~gbs_theory.problem.Problem`.
 
-    Only the absence of that very module (or of a name in it) counts as "not available";
-    any other import error inside it propagates, so a broken module is never hidden.
+    The MDP's transitions and discount, the reward sample, its prior, ``r*``'s row, the
+    hypothesis space's signs and prior, the noise and the name enter it, so two problems
+    with the same fingerprint give the same report.
     """
-    full = f"gbs_theory.{module}" if not module.startswith("proofs_check") else module
-    try:
-        mod = importlib.import_module(full)
-    except ModuleNotFoundError as e:
-        if e.name != full:
-            raise
-        return None, f"`{full}` is not available in this version of gbs-theory"
-    missing = [n for n in names if not hasattr(mod, n)]
-    if missing:
-        return None, f"`{full}` does not provide {', '.join(f'`{n}`' for n in missing)} yet"
-    return mod, None
+    digest = hashlib.sha256()
+
+    def add(*arrays):
+        for a in arrays:
+            a = np.ascontiguousarray(a)
+            digest.update(f"{a.dtype.str}{a.shape}".encode() + a.tobytes())
+
+    mdp, hs, noise = problem.mdp, problem.hypotheses, problem.noise
+    if mdp.is_sparse:
+        for m in mdp.P:
+            m = m.tocsr()
+            m.sort_indices()
+            add(m.data, m.indices, m.indptr)
+    else:
+        add(mdp.P)
+    add(np.float64(mdp.gamma), problem.rewards, problem.prior, np.int64(problem.true_reward_index),
+        hs.state_signs(), hs.prior, *(np.asarray(getattr(noise, f), float)
+                                     for f in ("gamma_star", "beta_star", "gamma_hat", "beta_hat")))
+    digest.update(f"{problem.name}|{noise.model}|{noise.n_actions}".encode())
+    return digest.hexdigest()
 
 
 def _report_noise(problem, beta_hat):
@@ -130,6 +192,14 @@ def _report_noise(problem, beta_hat):
         return NoiseModel.per_action(beta_star=noise.beta_star, n_actions=noise.n_actions, beta_hat=beta_hat)
     return NoiseModel.aggregated(gamma_star=noise.gamma_star, gamma_hat=1 - np.asarray(beta_hat),
                                  n_actions=noise.n_actions)
+
+
+def _check_beta_hat(beta_hat, problem, owner):
+    """``beta_hat`` must leave ``gammahat = 1 - (m - 1) betahat >= 0`` in the per-action model (eq. 6)."""
+    m = problem.noise.n_actions
+    if beta_hat is not None and problem.noise.model == "per_action" and m > 2 and beta_hat > 1 / (m - 1):
+        fail("beta_hat", owner, f"satisfy beta_hat <= 1/(m - 1) = {1 / (m - 1):.4g} with m = {m} actions, so that "
+                                "gammahat = 1 - (m - 1) beta_hat >= 0 (eq. 6)", repr(beta_hat))
 
 
 def _noise_note(noise, chosen_by_default):
@@ -147,32 +217,42 @@ def _exact(noise):
     return dataclasses.replace(noise, gamma_hat=noise.gamma_star, beta_hat=noise.beta_star)
 
 
-def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0, use_cache=True, beta_hat="default",
-                 delta=0.05, verdict_budget=20.0, domain_params=None, cache_dir=None, progress=True, command=None):
-    """Compute and write the report of one domain.
+def _slug(name):
+    return re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-") or "report"
+
+
+def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0, use_cache=True,
+                 beta_hat="default", delta=0.05, verdict_budget=DEFAULT_VERDICT_BUDGET, domain_params=None,
+                 cache_dir=None, progress=True, command=None):
+    """Compute and write the report of one problem.
 
     Parameters
     ----------
-    domain : str, default "chain"
-        A name of :data:`gbs_theory.domains.DOMAINS`.
+    problem : str or Problem, default "chain"
+        A name of :data:`gbs_theory.domains.DOMAINS` (the domain is built with
+        ``rng=seed`` and ``domain_params``), or a :class:`~gbs_theory.problem.Problem`
+        already built (by a domain constructor or :func:`gbs_theory.make_problem`); its
+        cached stages are keyed by :func:`problem_fingerprint`.
     out : path-like, optional
-        The report folder, created if needed; default ``./<domain>``.
+        The report folder, created if needed; default ``./<domain>`` (``./<problem.name>``).
     n_trials, n_steps : int
         Monte-Carlo trials and queries per trial of the runs.
     seed : int
         Seeds the domain instance and the runs.
     use_cache : bool
-        Read back earlier results with the same parameters (``False``: recompute).
+        Read back earlier results with the same parameters and code (``False``: recompute).
     beta_hat : float, None or "default"
-        The learner's ``betahat``: ``"default"`` takes :data:`REPORT_BETA_HAT` for the
-        domain if listed, else the domain's noise; ``None`` the domain's noise.
+        The learner's ``betahat``, ``0 < beta_hat < 1``: ``"default"`` takes
+        :data:`REPORT_BETA_HAT` for a domain listed there, else the problem's noise;
+        ``None`` the problem's noise.
     delta : float, default 0.05
         The confidence of Corollary 1's sample complexity.
-    verdict_budget : float, default 20
-        Seconds given to ``proofs_check`` for the verdicts on the statements the report
-        relies on (``proofs-check`` itself defaults to 200 s for every statement); 0 skips them.
+    verdict_budget : int, default :data:`DEFAULT_VERDICT_BUDGET`
+        Instances given to ``proofs_check`` (``run_checks(..., budget=verdict_budget)``) for
+        the verdicts on the statements the report relies on; 0 skips them.
     domain_params : dict, optional
-        Keyword arguments of the domain constructor (e.g. ``{"n_states": 8}``).
+        Keyword arguments of the domain constructor (e.g. ``{"n_states": 8}``); only with a
+        domain name.
     cache_dir : path-like, optional
         Cache folder (default :func:`gbs_theory.report.cache.default_cache_dir`).
     progress : bool
@@ -183,32 +263,57 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
     Returns
     -------
     ReportResult
-    """
-    from .. import __version__
 
-    out = Path(out if out is not None else domain)
-    domain_params = dict(domain_params or {})
+    Raises
+    ------
+    InvalidInputError
+        For a bad argument, or an output or cache folder that cannot be written (checked
+        before any computation).
+    SolverError
+        When a library computation (e.g. the coherence LP) cannot reach a certified answer.
+    """
     owner = "build_report"
-    if domain not in DOMAINS:
-        fail("domain", owner, f"be one of {sorted(DOMAINS)}", repr(domain))
+    built = isinstance(problem, Problem)
+    if not built and (not isinstance(problem, str) or problem not in DOMAINS):
+        fail("problem", owner, f"be a Problem or a domain name among {sorted(DOMAINS)}", repr(problem))
+    if built and domain_params:
+        fail("domain_params", owner, "be empty when a Problem is given (they are a domain constructor's "
+                                     "arguments)", repr(domain_params))
     n_trials = check_scalar(n_trials, "n_trials", owner, kind=numbers.Integral, low=1)
     n_steps = check_scalar(n_steps, "n_steps", owner, kind=numbers.Integral, low=1)
     seed = check_scalar(seed, "seed", owner, kind=numbers.Integral, low=0)
     delta = check_scalar(delta, "delta", owner, low=0.0, high=1.0, low_inclusive=False, high_inclusive=False)
-    verdict_budget = check_scalar(verdict_budget, "verdict_budget", owner, low=0.0)
-    if not (beta_hat is None or beta_hat == "default"):
-        beta_hat = check_scalar(beta_hat, "beta_hat", owner, low=0.0, high=1.0)
-    chosen_by_default = beta_hat == "default" and domain in REPORT_BETA_HAT
+    verdict_budget = check_scalar(verdict_budget, "verdict_budget", owner, kind=numbers.Integral, low=0)
+    if not (beta_hat is None or (isinstance(beta_hat, str) and beta_hat == "default")):
+        beta_hat = check_scalar(beta_hat, "beta_hat", owner, low=0.0, high=1.0, low_inclusive=False,
+                                high_inclusive=False)
+    if built:
+        _check_beta_hat(None if beta_hat == "default" else beta_hat, problem, owner)
+    name = problem.name if built else problem
+    chosen_by_default = beta_hat == "default" and not built and name in REPORT_BETA_HAT
     if beta_hat == "default":
-        beta_hat = REPORT_BETA_HAT.get(domain)
+        beta_hat = None if built else REPORT_BETA_HAT.get(name)
+    domain_params = dict(domain_params or {})
+    out = writable_folder(out if out is not None else _slug(name), "out", owner)
     cache = Cache(cache_dir, enabled=use_cache)
+    writable_folder(cache.root, "cache_dir", owner)
+
     stage_names = ["problem", "structure", "bounds", "verdicts", "runs", "figures", "pages"]
     stages = _Stages(stage_names, cache, progress)
-    key = {"domain": domain, "domain_params": domain_params, "seed": seed}
+    if built:
+        key = {"problem": problem_fingerprint(problem), "seed": seed}
+        source = {"problem": f"{name} (given as a Problem, fingerprint {key['problem'][:12]})"}
+    else:
+        key = {"domain": name, "domain_params": domain_params, "seed": seed}
+        source = {"domain": name, **{f"domain.{k}": v for k, v in domain_params.items()}}
     figures = {}
     try:
-        problem = stages.run("problem", lambda: cache.get_or_compute(
-            "problem", key, lambda: get_domain(domain)(rng=seed, **domain_params)))
+        if built:
+            stages.run("problem", lambda: None)
+        else:
+            problem = stages.run("problem", lambda: cache.get_or_compute(
+                "problem", key, lambda: get_domain(name)(rng=seed, **domain_params)))
+            _check_beta_hat(beta_hat, problem, owner)
         noise = _report_noise(problem, beta_hat)
         body = [sections.problem_section(problem, noise, _noise_note(noise, chosen_by_default))]
         structure = stages.run("structure", lambda: _structure(problem, cache, key))
@@ -218,21 +323,15 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
                                                 progress))
         body += stages.run("figures", lambda: [
             *_structure_sections(problem, structure, out, figures), *bound_sections, verdicts,
-            *_runs_sections(problem, structure, bounds, runs, n_trials, n_steps, out, figures)])
-        metadata = {
-            "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-            "command": command or f"gbs-theory report --domain {domain}",
-            "parameters": {"domain": domain, **{f"domain.{k}": v for k, v in domain_params.items()},
-                           "seed": seed, "n_trials": n_trials, "n_steps": n_steps, "use_cache": use_cache, "delta": delta,
-                           "verdict_budget": verdict_budget,
-                           "beta_hat": "domain's own" if beta_hat is None else beta_hat},
-            "versions": _versions(__version__),
-        }
+            *_runs_sections(problem, bounds, runs, n_trials, n_steps, out, figures)])
+        metadata = run_metadata(command or f"gbs-theory report --domain {name}", {
+            **source, "seed": seed, "n_trials": n_trials, "n_steps": n_steps, "use_cache": use_cache,
+            "cache_dir": str(cache.root), "delta": delta, "verdict_budget": verdict_budget,
+            "beta_hat": "the problem's own" if beta_hat is None else beta_hat})
         title = f"gbs-theory report: {problem.name}"
         html_path, md_path = out / "report.html", out / "report.md"
 
         def pages():
-            out.mkdir(parents=True, exist_ok=True)
             doc = body + [sections.metadata_section({**metadata, "stages": stages.records})]
             html_path.write_text(to_html(title, doc))
             md_path.write_text(to_markdown(title, doc))
@@ -249,74 +348,10 @@ def build_report(domain="chain", out=None, *, n_trials=200, n_steps=100, seed=0,
                         summary=sections.summary_text(problem, structure, bounds, runs, n_steps))
 
 
-def _versions(version):
-    versions = {"gbs-theory": version, "python": platform.python_version()}
-    for name in ("numpy", "scipy", "networkx", "matplotlib", "cvxpy"):
-        mod = sys.modules.get(name) or importlib.import_module(name)
-        versions[name] = getattr(mod, "__version__", "?")
-    return versions
-
-
-GRAPH_MAX_CELLS = 80
-"""Largest number of cells for which the 1-neighbour graph is drawn (beyond it, nobody can read it)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Outcome:
-    """The result of one library call of a stage, or why it could not be made.
-
-    Attributes
-    ----------
-    value : object
-        The library's result (None when ``missing``).
-    warnings : tuple of str
-        The warnings the call issued (shown in the report rather than hidden).
-    missing : str or None
-        Why the call could not be made: the library module is not there yet.
-    """
-
-    value: object = None
-    warnings: tuple = ()
-    missing: str = None
-
-
-class _Missing(Exception):
-    """A library module that a stage needs (directly or through another module) is not there yet."""
-
-
-def _attempt(module, names, compute, cache=None, kind=None, key=None):
-    """Run ``compute(mod)`` with ``gbs_theory.<module>`` if it provides ``names``, cached under ``(kind, key)``.
-
-    A module missing deeper down (the bounds need the coherence LP) also makes the outcome
-    "missing", naming that module; such outcomes are never cached.
-    """
-    mod, why = _optional(module, *names)
-    if mod is None:
-        return Outcome(missing=why)
-
-    def run():
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            try:
-                value = compute(mod)
-            except ModuleNotFoundError as e:
-                if not (e.name or "").startswith(("gbs_theory.", "proofs_check")):
-                    raise
-                raise _Missing(f"`{e.name}`, which it needs, is not available in this version of gbs-theory") from e
-        return Outcome(value=value, warnings=tuple(f"{w.category.__name__}: {w.message}" for w in caught))
-
-    try:
-        return run() if cache is None else cache.get_or_compute(kind, key, run)
-    except _Missing as e:
-        return Outcome(missing=str(e))
-
-
-def _neighborhood(mod, hs):
+def _neighborhood(hs):
     """Neighborliness and, for small spaces, a drawing of the 1-neighbour graph (networkx layout)."""
-    import networkx as nx
-
-    graph = mod.neighbor_graph(hs, k=1)
-    result = {"neighborliness": mod.neighborliness(hs), "n_edges": graph.number_of_edges(), "drawing": None}
+    graph = neighbor_graph(hs, k=1)
+    result = {"neighborliness": neighborliness(hs), "n_edges": graph.number_of_edges(), "drawing": None}
     if hs.n_cells <= GRAPH_MAX_CELLS:
         pos = nx.kamada_kawai_layout(graph) if graph.number_of_edges() else nx.circular_layout(graph)
         result["drawing"] = {
@@ -330,15 +365,14 @@ def _structure(problem, cache, key):
     """Neighbourhood and coherence of the problem's space, each cached."""
     hs = problem.hypotheses
     return {
-        "neighborhood": _attempt("neighborhood", ("neighbor_graph", "neighborliness"),
-                                 lambda mod: _neighborhood(mod, hs), cache, "neighborhood", key),
-        "coherence": _attempt("coherence", ("coherence",), lambda mod: mod.coherence(hs), cache, "coherence", key),
+        "neighborhood": cache.get_or_compute("neighborhood", key, lambda: _capture(lambda: _neighborhood(hs))),
+        "coherence": cache.get_or_compute("coherence", key, lambda: _capture(lambda: coherence(hs))),
     }
 
 
 def _structure_sections(problem, structure, out, figures):
     graph_figure = None
-    drawing = structure["neighborhood"].value and structure["neighborhood"].value["drawing"]
+    drawing = structure["neighborhood"].value["drawing"]
     if drawing:
         fig = neighbor_graph_figure(drawing, title=f"1-neighbour graph on the {problem.hypotheses.n_cells} cells")
         figures["neighbor_graph"] = fig
@@ -349,157 +383,118 @@ def _structure_sections(problem, structure, out, figures):
                                        graph_figure, GRAPH_MAX_CELLS)]
 
 
-def _bound_numbers(mod, problem, noise, structure, delta):
+def _bound_numbers(problem, noise, structure, delta):
     """The conditions report, epsilon in both forms and Corollary 1's sample complexity for one noise model."""
     hs = problem.hypotheses
-    coherence, neighborhood = structure["coherence"], structure["neighborhood"]
-    report = mod.conditions(hs, noise, problem.true_hypothesis,
-                            c_star=None if coherence.missing else coherence.value.c_star,
-                            neighborliness=None if neighborhood.missing else neighborhood.value["neighborliness"])
-    return {"noise": noise, "conditions": report, "epsilon": mod.epsilon(noise),
-            "epsilon_printed": mod.epsilon_printed(noise),
-            "sample_complexity": mod.sample_complexity(delta, report.lambda_theorem2, hs.n_hypotheses,
-                                                       float(hs.prior[problem.true_hypothesis]))}
-
-
-def _bounds(problem, noise, structure, delta):
-    """The bound numbers of the report's noise and, if different, of the exact noise model."""
-    names = ("conditions", "epsilon", "epsilon_printed", "sample_complexity", "theorem2_bound")
-    noises = {"report": noise} if noise.is_exact else {"report": noise, "exact": _exact(noise)}
-    return {k: _attempt("bounds", names, lambda mod, n=n: _bound_numbers(mod, problem, n, structure, delta))
-            for k, n in noises.items()}
+    report = bounds_module.conditions(hs, noise, problem.true_hypothesis,
+                                      c_star=structure["coherence"].value.c_star,
+                                      neighborliness=structure["neighborhood"].value["neighborliness"])
+    return {"noise": noise, "conditions": report, "epsilon": bounds_module.epsilon(noise),
+            "epsilon_printed": bounds_module.epsilon_printed(noise),
+            "sample_complexity": bounds_module.sample_complexity(delta, report.lambda_theorem2, hs.n_hypotheses,
+                                                                 float(hs.prior[problem.true_hypothesis]))}
 
 
 def _bounds_sections(problem, noise, structure, delta):
-    bounds = _bounds(problem, noise, structure, delta)
+    """The bound numbers of the report's noise and, if different, of the exact noise model, and their sections."""
+    noises = {"report": noise} if noise.is_exact else {"report": noise, "exact": _exact(noise)}
+    bounds = {k: _capture(lambda n=n: _bound_numbers(problem, n, structure, delta)) for k, n in noises.items()}
     return [sections.conditions_section(bounds), sections.bounds_section(bounds, delta)], bounds
 
 
-VERDICT_IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "eq9",
-               "claim2", "claim3", "claim4", "claim5", "claim6", "claim9")
-"""The ``proofs_check`` statements and claims that bear on what a domain report shows."""
-
-
 def _verdicts_section(cache, seed, budget):
-    """The verdicts of ``proofs_check`` on the statements this report relies on, run within ``budget`` seconds.
+    """The verdicts of ``proofs_check`` on the statements this report relies on, within ``budget`` instances.
 
     A budget of 0 skips them (a quick report); the section then says so.
     """
     if budget == 0:
         return Section("verdicts", sections.VERDICTS_TITLE, (Paragraph(
-            "Not run: the verdict budget is 0 s (`--verdict-budget 0`). Run `proofs-check` for every statement's "
-            "verdict."),), available=False)
+            "Not run: the verdict budget is 0 instances (`--verdict-budget 0`). Run `proofs-check` for every "
+            "statement's verdict."),), available=False)
 
-    def run(mod):
-        results, errors = mod.run_checks(VERDICT_IDS, budget=budget, seed=seed)
+    def run():
+        results, errors = run_checks(VERDICT_IDS, budget=budget, seed=seed)
         return {"results": results, "errors": errors}
 
-    outcome = _attempt("proofs_check.registry", ("run_checks",), run, cache, "verdicts",
-                       {"ids": VERDICT_IDS, "budget": budget, "seed": seed})
+    outcome = cache.get_or_compute("verdicts", {"ids": VERDICT_IDS, "budget": budget, "seed": seed},
+                                   lambda: _capture(run))
     return sections.verdicts_section(outcome, budget, seed)
 
 
-def _learners(mod, coherence):
-    """The report's learners, labelled; GBS v1 repaired needs c* and is left out without it."""
-    learners = {"GBS-IRL v1 (as printed, W > c_t)": mod.GBS(version=1)}
-    if not coherence.missing:
-        learners["GBS-IRL v1 repaired (W > c*)"] = mod.GBS(version=1, threshold="c_star",
-                                                           c_star=float(coherence.value.c_star))
-    learners.update({"GBS-IRL v2": mod.GBS(version=2), "IQBC": mod.IQBC(), "random sampling": mod.RandomQueries()})
-    return learners
+def _learners(coherence_outcome):
+    """The report's learners, labelled."""
+    return {"GBS-IRL v1 (as printed, W > c_t)": GBS(version=1),
+            "GBS-IRL v1 repaired (W > c*)": GBS(version=1, threshold="c_star",
+                                                c_star=float(coherence_outcome.value.c_star)),
+            "GBS-IRL v2": GBS(version=2), "IQBC": IQBC(), "random sampling": RandomQueries()}
 
 
-EXACT_LABEL = "GBS-IRL v1, exact model (betahat = beta*)"
-
-
-def _runs(problem, noise, coherence, cache, key, n_trials, n_steps, progress):
+def _runs(problem, noise, coherence_outcome, cache, key, n_trials, n_steps, progress):
     """Monte-Carlo runs of every learner (and of GBS v1 under the exact model), summarised and cached.
 
     The runs write their trials under the cache as they finish (an interrupted report resumes
     them); their summaries are cached too, so a second report reads them back directly.
     """
-    strategies, why = _optional("strategies", "GBS", "IQBC", "RandomQueries")
-    if strategies is None:
-        return Outcome(missing=why)
-    learners = _learners(strategies, coherence)
+    learners = _learners(coherence_outcome)
     params = {**key, "n_trials": n_trials, "n_steps": n_steps, "learners": list(learners),
               "noise": {f: np.asarray(getattr(noise, f)).tolist()
                         for f in ("model", "gamma_star", "beta_star", "gamma_hat", "beta_hat")}}
 
-    def run(mod):
+    def run():
         folder = cache.directory("runs", params)
-        result = mod.run_experiment(problem, learners, n_trials=n_trials, n_steps=n_steps, seed=key["seed"],
-                                    noise=noise, directory=folder, progress=progress)
+        result = run_experiment(problem, learners, n_trials=n_trials, n_steps=n_steps, seed=key["seed"],
+                                noise=noise, directory=folder, progress=progress)
         summaries = {name: result.summary(name) for name in learners}
         if not noise.is_exact:
-            exact = mod.run_experiment(problem, {EXACT_LABEL: strategies.GBS(version=1)}, n_trials=n_trials,
-                                       n_steps=n_steps, seed=key["seed"], noise=_exact(noise), directory=folder,
-                                       progress=progress)
+            exact = run_experiment(problem, {EXACT_LABEL: GBS(version=1)}, n_trials=n_trials, n_steps=n_steps,
+                                   seed=key["seed"], noise=_exact(noise), directory=folder, progress=progress)
             summaries[EXACT_LABEL] = exact.summary(EXACT_LABEL)
         return {"summaries": summaries}
 
-    return _attempt("experiment", ("run_experiment",), run, cache, "summaries", params)
+    return cache.get_or_compute("summaries", params, lambda: _capture(run))
 
 
-def _runs_sections(problem, structure, bounds, runs, n_trials, n_steps, out, figures):
-    curve = None
+def _runs_sections(problem, bounds, runs, n_trials, n_steps, out, figures):
+    hs = problem.hypotheses
     report_bound = bounds["report"]
-    if not report_bound.missing:
-        hs = problem.hypotheses
-        curve = _attempt("bounds", ("theorem2_bound",), lambda mod: mod.theorem2_bound(
-            np.arange(n_steps + 1), report_bound.value["conditions"].lambda_theorem2, hs.n_hypotheses,
-            float(hs.prior[problem.true_hypothesis])))
-    blocks_error, blocks_learning = [], []
-    if runs.missing and (curve is None or curve.missing):
-        return [unavailable("error", ERROR_TITLE, "gbs_theory.experiment", runs.missing),
-                unavailable("learning", LEARNING_TITLE, "gbs_theory.experiment", runs.missing)]
+    curve = _capture(lambda: bounds_module.theorem2_bound(
+        np.arange(n_steps + 1), report_bound.value["conditions"].lambda_theorem2, hs.n_hypotheses,
+        float(hs.prior[problem.true_hypothesis])))
     table, empirical, drawn = _error_table(report_bound, curve, runs)
-    if table is not None:
-        fig = error_bound_figure(table, empirical, drawn, floor=0.5 / n_trials,
-                                 title=f"{problem.name}: Theorem 2 against P[h_t != h*]")
-        figures["error_vs_bound"] = fig
-        blocks_error.append(write_figure(
-            fig, out, "error_vs_bound",
-            f"Empirical P[h_t != h*] over {n_trials} trials with 95% Wilson intervals (shaded), log scale; "
-            f"estimates of 0 sit on the bottom edge. Black: Theorem 2's bound as printed, |H|(1 - lambda)^t, and "
-            f"as its proof gives it, C_0(1 - lambda)^t (claim 5), where they say something.", table))
-    sections_out = [sections.error_section(ERROR_TITLE, report_bound, curve, runs, blocks_error)]
-    if runs.missing:
-        sections_out.append(unavailable("learning", LEARNING_TITLE, "gbs_theory.experiment", runs.missing))
-    else:
-        summaries = runs.value["summaries"]
-        for name, metric, ylabel in (("accuracy", "accuracy", "accuracy (x n. states)"),
-                                     ("value_loss", "value_loss", "value loss")):
-            table = {"t": summaries[next(iter(summaries))].steps,
-                     **{label: getattr(s, metric) for label, s in summaries.items()}}
-            fig = curves_figure(table, "t", list(summaries), ylabel=ylabel,
-                                title=f"{problem.name}: {ylabel} (mean of {n_trials} trials)")
-            figures[name] = fig
-            blocks_learning.append(write_figure(
-                fig, out, name, f"Mean {ylabel} of the learner's greedy policy against the number of queries, as "
-                                f"in the paper's Figures 1-2 ({n_trials} trials).", table))
-        sections_out.append(sections.learning_section(LEARNING_TITLE, summaries, blocks_learning, n_steps))
-    return sections_out
+    fig = error_bound_figure(table, empirical, drawn, floor=0.5 / n_trials,
+                             title=f"{problem.name}: Theorem 2 against P[h_t != h*]")
+    figures["error_vs_bound"] = fig
+    blocks_error = [write_figure(
+        fig, out, "error_vs_bound",
+        f"Empirical P[h_t != h*] over {n_trials} trials with 95% Wilson intervals (shaded), log scale; "
+        f"estimates of 0 sit on the bottom edge. Black: Theorem 2's bound as printed, |H|(1 - lambda)^t, and "
+        f"as its proof gives it, C_0(1 - lambda)^t (claim 5), where they say something.", table)]
+    summaries = runs.value["summaries"]
+    blocks_learning = []
+    for name, metric, ylabel in (("accuracy", "accuracy", "accuracy (x n. states)"),
+                                 ("value_loss", "value_loss", "value loss")):
+        table = {"t": summaries[next(iter(summaries))].steps,
+                 **{label: getattr(s, metric) for label, s in summaries.items()}}
+        fig = curves_figure(table, "t", list(summaries), ylabel=ylabel,
+                            title=f"{problem.name}: {ylabel} (mean of {n_trials} trials)")
+        figures[name] = fig
+        blocks_learning.append(write_figure(
+            fig, out, name, f"Mean {ylabel} of the learner's greedy policy against the number of queries, as "
+                            f"in the paper's Figures 1-2 ({n_trials} trials).", table))
+    return [sections.error_section(ERROR_TITLE, report_bound, curve, runs, blocks_error),
+            sections.learning_section(LEARNING_TITLE, summaries, blocks_learning, n_steps)]
 
 
 def _error_table(report_bound, curve, runs):
     """The table of the error figure: ``t``, each learner's error with its interval, the bounds that bite."""
     drawn = []
     table = {}
-    if curve is not None and not curve.missing:
-        if report_bound.value["conditions"].statement("theorem2").applies:
-            table = {"t": curve.value.t, "|H|(1-lambda)^t (printed)": curve.value.printed,
-                     "C_0(1-lambda)^t (proof)": curve.value.proved}
-            drawn = list(table)[1:]
+    if report_bound.value["conditions"].statement("theorem2").applies:
+        table = {"t": curve.value.t, "|H|(1-lambda)^t (printed)": curve.value.printed,
+                 "C_0(1-lambda)^t (proof)": curve.value.proved}
+        drawn = list(table)[1:]
     empirical = []
-    if not runs.missing:
-        for label, s in runs.value["summaries"].items():
-            table.update({"t": s.steps, label: s.error_rate, f"{label} lo": s.error_low, f"{label} hi": s.error_high})
-            empirical.append(label)
-    if not empirical:
-        return None, [], []
+    for label, s in runs.value["summaries"].items():
+        table.update({"t": s.steps, label: s.error_rate, f"{label} lo": s.error_low, f"{label} hi": s.error_high})
+        empirical.append(label)
     return table, empirical, drawn
-
-
-ERROR_TITLE = "Theorem 2 against the empirical error"
-LEARNING_TITLE = "Policy accuracy and value loss"

@@ -25,7 +25,6 @@ Choices the paper leaves open, fixed here and stated on the page:
 """
 
 import dataclasses
-import datetime
 import json
 import numbers
 import time
@@ -34,12 +33,16 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from .. import strategies
 from .._validation import check_scalar, fail
-from ..errors import InvalidInputError
+from ..domains import get_domain
+from ..experiment import run_experiment
+from ..summary import summarize
 from .cache import Cache
 from .document import Paragraph, Section, Table, fmt
-from .domain_report import _optional, _versions
 from .figures import curves_figure, times_figure, write_figure
+from .folders import writable_folder
+from .metadata import run_metadata
 from .render import to_html, to_markdown
 from .sections import metadata_section
 
@@ -178,7 +181,7 @@ PAPER_FIGURES = (
 )
 
 
-def _learners(strategies, names):
+def _learners(names):
     """The learners of the figures by their labels (module notes for the choices)."""
     table = {
         "GBS-IRL": lambda: strategies.GBS(version=1),
@@ -207,8 +210,6 @@ class FiguresResult:
 
 
 def _problem(cache, setting, index, seed):
-    from ..domains import get_domain
-
     params = {"domain": setting.domain, "params": setting.params, "index": index, "seed": seed}
     rng = [seed, index] if setting.n_problems else seed
     return cache.get_or_compute("problem", params, lambda: get_domain(setting.domain)(rng=rng, **setting.params))
@@ -216,13 +217,9 @@ def _problem(cache, setting, index, seed):
 
 def _run_setting(setting, n_trials, n_steps, seed, n_problems, cache, progress):
     """Pooled summaries per learner (trials of every instance together) and mean total time per trial."""
-    from .. import strategies
-    from ..experiment import run_experiment
-    from ..summary import summarize
-
     count = n_problems if setting.n_problems else 1
     steps = setting.n_steps if n_steps is None else min(n_steps, setting.n_steps)
-    learners = _learners(strategies, setting.learners)
+    learners = _learners(setting.learners)
     folder = cache.directory("runs", {"setting": setting.key, "seed": seed})
     records = {name: [] for name in learners}
     for i in range(count):
@@ -272,11 +269,6 @@ def _figure_section(spec, runs, out, figures):
                  for s in spec.settings]
     for panel in spec.panels:
         run = runs[panel.setting]
-        if isinstance(run, str):
-            rows.append((f"({panel.label}) {panel.title}" if panel.label else panel.title, panel.paper,
-                         f"not available: {run}"))
-            blocks.append(Paragraph(f"{panel.title}: not available: the library refused the run: {run}"))
-            continue
         summaries = run["summaries"]
         table = {"t": next(iter(summaries.values())).steps,
                  **{label: getattr(sm, panel.metric) for label, sm in summaries.items()}}
@@ -294,7 +286,7 @@ def _figure_section(spec, runs, out, figures):
                         caption="The paper's text gives only axis ranges and a few sentences, set here beside our "
                                 "curves' first and last values and ranges."))
     singled = [(key, label, _first_step_below(sm, SINGLED_OUT))
-               for key in dict.fromkeys(p.setting for p in spec.panels) if not isinstance(runs[key], str)
+               for key in dict.fromkeys(p.setting for p in spec.panels)
                for label, sm in runs[key]["summaries"].items()]
     if singled:
         blocks.append(Table(("setting", "learner", f"first t with P[h_t != h*] <= {SINGLED_OUT}"),
@@ -331,8 +323,6 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     -------
     FiguresResult
     """
-    from .. import __version__
-
     owner = "build_figures"
     n_trials = check_scalar(n_trials, "n_trials", owner, kind=numbers.Integral, low=1)
     n_problems = check_scalar(n_problems, "n_problems", owner, kind=numbers.Integral, low=1)
@@ -342,48 +332,30 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     numbers_known = [f.number for f in PAPER_FIGURES]
     if only is not None and (isinstance(only, str) or not set(map(str, only)) <= set(numbers_known)):
         fail("only", owner, f"be a sequence of figure numbers among {numbers_known}", repr(only))
-    out = Path(out)
-    wanted = [f for f in PAPER_FIGURES if only is None or f.number in {str(o) for o in only}]
+    out = writable_folder(out, "out", owner)
     cache = Cache(cache_dir, enabled=use_cache)
-    figures, body, stages = {}, [], []
-    missing = [why for why in (_optional("experiment", "run_experiment")[1],
-                               _optional("strategies", "GBS", "IQBC", "EMG", "RandomQueries", "RewardQueries")[1],
-                               _optional("summary", "summarize")[1]) if why]
+    writable_folder(cache.root, "cache_dir", owner)
+    wanted = [f for f in PAPER_FIGURES if only is None or f.number in {str(o) for o in only}]
+    figures, stages = {}, []
     settings = list({s.key: s for f in wanted for s in f.settings}.values())
     runs = {}
-    bar = tqdm(settings, desc="figures", unit="setting", disable=not progress or bool(missing), leave=False)
-    for setting in ([] if missing else bar):
+    bar = tqdm(settings, desc="figures", unit="setting", disable=not progress, leave=False)
+    for setting in bar:
         bar.set_postfix_str(setting.key)
         start = time.perf_counter()
         hits = len(cache.hits)
         trials = min(n_trials, FIG3_TRIALS) if setting.key.startswith("timing-") else n_trials
-        try:
-            runs[setting.key] = _run_setting(setting, trials, n_steps, seed, n_problems, cache, progress)
-        except InvalidInputError as e:
-            # A combination the library does not support yet (e.g. reward queries on state-action rewards):
-            # the panel says so with the library's own message.
-            runs[setting.key] = str(e)
+        runs[setting.key] = _run_setting(setting, trials, n_steps, seed, n_problems, cache, progress)
         stages.append({"stage": f"runs {setting.key}", "seconds": time.perf_counter() - start,
                        "cache": "read back" if len(cache.hits) > hits else "computed"})
     bar.close()
-    for spec in wanted:
-        if missing:
-            body.append(Section(f"figure{spec.number}", f"Figure {spec.number}: {spec.title}",
-                                (Paragraph(f"Protocol: {spec.protocol}"),
-                                 Paragraph("Not available yet: " + "; ".join(missing) + "."),), available=False))
-        else:
-            body.append(_figure_section(spec, runs, out, figures))
-    metadata = {
-        "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-        "command": command or "gbs-theory figures",
-        "parameters": {"n_trials": n_trials, "n_problems": n_problems, "n_steps": "each figure's" if n_steps is None
-                       else n_steps, "seed": seed, "use_cache": use_cache, "reward sigma": REWARD_SIGMA,
-                       "figures": " ".join(f.number for f in wanted)},
-        "versions": _versions(__version__),
-        "stages": stages,
-    }
+    body = [_figure_section(spec, runs, out, figures) for spec in wanted]
+    metadata = run_metadata(command or "gbs-theory figures", {
+        "n_trials": n_trials, "n_problems": n_problems, "n_steps": "each figure's" if n_steps is None else n_steps,
+        "seed": seed, "use_cache": use_cache, "cache_dir": str(cache.root), "reward sigma": REWARD_SIGMA,
+        "figures": " ".join(f.number for f in wanted)})
+    metadata["stages"] = stages
     doc = body + [metadata_section(metadata)]
-    out.mkdir(parents=True, exist_ok=True)
     title = "gbs-theory: the paper's figures reproduced"
     html_path, md_path = out / "figures.html", out / "figures.md"
     html_path.write_text(to_html(title, doc))
@@ -403,6 +375,4 @@ def _summary_text(doc):
         for block in section.blocks:
             if isinstance(block, Table):
                 lines += ["  " + " | ".join(row) for row in block.rows]
-            elif not section.available and isinstance(block, Paragraph):
-                lines.append("  " + block.text)
     return "\n".join(lines)

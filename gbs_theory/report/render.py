@@ -19,7 +19,7 @@ table { border-collapse: collapse; margin: 1rem 0; font-size: .92rem; }
 th, td { border: 1px solid #ccc; padding: .25rem .6rem; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; } caption { caption-side: top; text-align: left; font-style: italic; padding: .3rem 0; }
 figure { margin: 1.5rem 0; } figure img { max-width: 100%; } figcaption { font-size: .92rem; color: #444; }
-.unavailable { color: #8a4b00; background: #fff6e5; padding: .5rem; border-left: 4px solid #e0a030; }
+.skipped { color: #8a4b00; background: #fff6e5; padding: .5rem; border-left: 4px solid #e0a030; }
 nav li { margin: .1rem 0; }
 """
 
@@ -32,7 +32,7 @@ def _inline_html(text):
 
 def _block_html(block, available):
     if isinstance(block, Paragraph):
-        cls = "" if available else ' class="unavailable"'
+        cls = "" if available else ' class="skipped"'
         return f"<p{cls}>{_inline_html(block.text)}</p>"
     if isinstance(block, Table):
         caption = f"<caption>{_inline_html(block.caption)}</caption>" if block.caption else ""

@@ -9,7 +9,7 @@ column is a library result.
 
 import numpy as np
 
-from .document import Paragraph, Section, Table, fmt, unavailable
+from .document import Paragraph, Section, Table, fmt
 
 __all__ = ["problem_section", "structure_section", "conditions_section", "bounds_section", "verdicts_section",
            "error_section", "learning_section", "summary_text", "metadata_section", "noise_rows", "warning_blocks",
@@ -63,43 +63,35 @@ def warning_blocks(outcome):
 def structure_section(hs, neighborhood, coherence, graph_figure, max_cells):
     """Neighborliness (Definition 2), the 1-neighbour graph and the coherence ``c*`` with its certificate.
 
-    ``neighborhood`` and ``coherence`` are outcomes of the report's stages (value, warnings
-    or the reason they are missing); ``graph_figure`` the drawn graph or None.
+    ``neighborhood`` and ``coherence`` are outcomes of the report's stages (value and
+    warnings); ``graph_figure`` the drawn graph or None.
     """
-    blocks = []
-    if neighborhood.missing:
-        blocks.append(Paragraph(f"Neighbourhoods: not available yet: {neighborhood.missing}."))
+    nb = neighborhood.value
+    k = nb["neighborliness"]
+    blocks = [Table(("quantity", "value"), [
+        ("neighborliness (smallest k with (X, H) k-neighborly, Definition 2)", k),
+        ("1-neighborly (Theorem 2 needs it)", fmt(k <= 1)),
+        ("edges of the 1-neighbour graph", nb["n_edges"]),
+    ])]
+    blocks += warning_blocks(neighborhood)
+    if graph_figure is not None:
+        blocks.append(graph_figure)
     else:
-        nb = neighborhood.value
-        k = nb["neighborliness"]
-        blocks.append(Table(("quantity", "value"), [
-            ("neighborliness (smallest k with (X, H) k-neighborly, Definition 2)", k),
-            ("1-neighborly (Theorem 2 needs it)", fmt(k <= 1)),
-            ("edges of the 1-neighbour graph", nb["n_edges"]),
-        ]))
-        blocks += warning_blocks(neighborhood)
-        if graph_figure is not None:
-            blocks.append(graph_figure)
-        else:
-            blocks.append(Paragraph(f"The 1-neighbour graph is not drawn: {hs.n_cells} cells are more than "
-                                    f"{max_cells} can show legibly."))
-    if coherence.missing:
-        blocks.append(Paragraph(f"Coherence: not available yet: {coherence.missing}."))
-    else:
-        c = coherence.value
-        lower, upper = c.c_star_bounds
-        rows = [("c* = max_a c_a", fmt(c.c_star, 6)),
-                ("certified lower bound max_a min_i (q_a^T M_a)_i", fmt(lower, 8)),
-                ("certified upper bound max_a max_h (M_a mu_a)_h", fmt(upper, 8)),
-                ("certificate gap max_a (upper_a - lower_a)", f"{c.gap:.2e}"),
-                ("c* < 1 (else lambda = 0, claim 9)", fmt(bool(c.c_star < 1))),
-                ("solve time (s)", f"{c.wall_time:.3g}")]
-        rows += [(f"c_a for action {a} (game reduced to {r} x {k}, {g.method})", fmt(v, 6))
-                 for a, (v, (r, k), g) in enumerate(zip(c.per_action, c.reduced_shapes, c.games))]
-        blocks.append(Table(("coherence (the LP of Section 1)", "value"), rows))
-        blocks += warning_blocks(coherence)
-    available = not (neighborhood.missing and coherence.missing)
-    return Section("structure", "Structure of (X, H): neighbourhoods and coherence", tuple(blocks), available)
+        blocks.append(Paragraph(f"The 1-neighbour graph is not drawn: {hs.n_cells} cells are more than "
+                                f"{max_cells} can show legibly."))
+    c = coherence.value
+    lower, upper = c.c_star_bounds
+    rows = [("c* = max_a c_a", fmt(c.c_star, 6)),
+            ("certified lower bound max_a min_i (q_a^T M_a)_i", fmt(lower, 8)),
+            ("certified upper bound max_a max_h (M_a mu_a)_h", fmt(upper, 8)),
+            ("certificate gap max_a (upper_a - lower_a)", f"{c.gap:.2e}"),
+            ("c* < 1 (else lambda = 0, claim 9)", fmt(bool(c.c_star < 1))),
+            ("solve time (s)", f"{c.wall_time:.3g}")]
+    rows += [(f"c_a for action {a} (game reduced to {r} x {k}, {g.method})", fmt(v, 6))
+             for a, (v, (r, k), g) in enumerate(zip(c.per_action, c.reduced_shapes, c.games))]
+    blocks.append(Table(("coherence (the LP of Section 1)", "value"), rows))
+    blocks += warning_blocks(coherence)
+    return Section("structure", "Structure of (X, H): neighbourhoods and coherence", tuple(blocks))
 
 
 def _who(kind):
@@ -113,13 +105,11 @@ def conditions_section(bounds):
     outcomes holding a :class:`~gbs_theory.bounds.ConditionsReport` under ``"conditions"``.
     """
     title = "Conditions of the theorems"
-    if bounds["report"].missing:
-        return unavailable("conditions", title, "gbs_theory.bounds", bounds["report"].missing)
     report = bounds["report"].value["conditions"]
     blocks = [Paragraph(f"|H| = {report.n_hypotheses}, N = {report.n_cells}, m = {report.n_actions}, noise model "
                         f"{report.noise_model}; eps = {fmt(report.epsilon, 6)}, c* = {fmt(report.c_star, 6)}, "
                         f"neighborliness = {report.neighborliness}, C_0 = {fmt(report.c0, 6)}.")]
-    kinds = [k for k in ("report", "exact") if k in bounds and not bounds[k].missing]
+    kinds = [k for k in ("report", "exact") if k in bounds]
     for kind in kinds:
         rep = bounds[kind].value["conditions"]
         blocks.append(Table(("statement", "verdict", "why not"),
@@ -143,9 +133,7 @@ def _range(v, digits=4):
 def bounds_section(bounds, delta):
     """epsilon, lambda and Corollary 1's sample complexity, for the report's noise and the exact model."""
     title = "Bounds: epsilon, lambda, Corollary 1"
-    if bounds["report"].missing:
-        return unavailable("bounds", title, "gbs_theory.bounds", bounds["report"].missing)
-    kinds = [k for k in ("report", "exact") if k in bounds and not bounds[k].missing]
+    kinds = [k for k in ("report", "exact") if k in bounds]
     values = {k: bounds[k].value for k in kinds}
     rep = {k: values[k]["conditions"] for k in kinds}
     sc = {k: values[k]["sample_complexity"] for k in kinds}
@@ -181,13 +169,11 @@ VERDICTS_TITLE = "Verdicts of proofs-check on these statements"
 def verdicts_section(outcome, budget, seed):
     """The verdicts of ``proofs_check`` (statement, verdict, instances, margin, evidence) that bear on the report."""
     title = VERDICTS_TITLE
-    if outcome.missing:
-        return unavailable("verdicts", title, "proofs_check", outcome.missing)
     results, errors = outcome.value["results"], outcome.value["errors"]
     rows = [(r.id, r.title, r.verdict, r.instances, "-" if r.worst_margin is None else fmt(r.worst_margin),
              r.evidence) for r in results.values()]
     rows += [(cid, "-", "could not run", "-", "-", text.strip().splitlines()[-1]) for cid, text in errors.items()]
-    blocks = [Paragraph(f"Checked by `proofs_check` within {fmt(budget)} s (seed {seed}) on small instances it "
+    blocks = [Paragraph(f"Checked by `proofs_check` within a budget of {budget} instances (seed {seed}) on small instances it "
                         "searches for, exact where possible; `proofs-check` gives every statement with its "
                         "witnesses, with a larger budget. A margin below 0 means the printed statement was "
                         "broken somewhere."),
@@ -207,38 +193,31 @@ def _interval(summary, t):
 def error_section(title, report_bound, curve, runs, figure_blocks):
     """Theorem 2's bound (printed and C_0 forms) beside the empirical ``P[h_t != h*]`` of each learner."""
     blocks = []
-    if report_bound.missing:
-        blocks.append(Paragraph(f"Theorem 2's bound: not available yet: {report_bound.missing}."))
+    theorem2 = report_bound.value["conditions"].statement("theorem2")
+    if not theorem2.applies:
+        blocks.append(Paragraph(f"**Theorem 2 says nothing here** ({theorem2.verdict}), so its curve is not "
+                                "drawn; the empirical error is shown alone. " + " ".join(theorem2.reasons)))
     else:
-        theorem2 = report_bound.value["conditions"].statement("theorem2")
-        if not theorem2.applies:
-            blocks.append(Paragraph(f"**Theorem 2 says nothing here** ({theorem2.verdict}), so its curve is not "
-                                    "drawn; the empirical error is shown alone. " + " ".join(theorem2.reasons)))
-        else:
-            b = curve.value
-            form = ("only the proof's C_0 form holds (C_0 > |H|, claim 5)" if theorem2.constant == "C_0" else
-                    "the printed form follows from the proof's C_0 form")
-            blocks.append(Paragraph(
-                f"Theorem 2 {theorem2.verdict}: P[h_t != h*] <= |H|(1 - lambda)^t with |H| = {b.n_hypotheses}, "
-                f"lambda = {fmt(b.lam)}; its proof gives C_0(1 - lambda)^t with C_0 = (1 - p_0(h*))/p_0(h*) = "
-                f"{fmt(b.c0)}; here {form}. The theorem's scope is Algorithm 1 testing W > c* (claim 6), the "
-                f"'v1 repaired' learner; the others are shown for comparison."))
-    if runs.missing:
-        blocks.append(Paragraph(f"Empirical error: not available yet: {runs.missing}."))
-    else:
-        summaries = runs.value["summaries"]
-        n_steps = int(next(iter(summaries.values())).steps[-1])
-        steps = report_steps(n_steps)
-        rows = [(label, *(_interval(s, t) for t in steps)) for label, s in summaries.items()]
-        if curve is not None and not curve.missing and report_bound.value["conditions"].statement("theorem2").applies:
-            rows += [("bound |H|(1 - lambda)^t", *(fmt(curve.value.printed[t], 3) for t in steps)),
-                     ("bound C_0(1 - lambda)^t", *(fmt(curve.value.proved[t], 3) for t in steps))]
-        blocks.append(Table(("P[h_t != h*] [95% Wilson]", *(f"t = {t}" for t in steps)), rows,
-                            caption=f"{next(iter(summaries.values())).n_trials} trials per learner."))
-        blocks += warning_blocks(runs)
+        b = curve.value
+        form = ("only the proof's C_0 form holds (C_0 > |H|, claim 5)" if theorem2.constant == "C_0" else
+                "the printed form follows from the proof's C_0 form")
+        blocks.append(Paragraph(
+            f"Theorem 2 {theorem2.verdict}: P[h_t != h*] <= |H|(1 - lambda)^t with |H| = {b.n_hypotheses}, "
+            f"lambda = {fmt(b.lam)}; its proof gives C_0(1 - lambda)^t with C_0 = (1 - p_0(h*))/p_0(h*) = "
+            f"{fmt(b.c0)}; here {form}. The theorem's scope is Algorithm 1 testing W > c* (claim 6), the "
+            f"'v1 repaired' learner; the others are shown for comparison."))
+    summaries = runs.value["summaries"]
+    n_steps = int(next(iter(summaries.values())).steps[-1])
+    steps = report_steps(n_steps)
+    rows = [(label, *(_interval(s, t) for t in steps)) for label, s in summaries.items()]
+    if theorem2.applies:
+        rows += [("bound |H|(1 - lambda)^t", *(fmt(curve.value.printed[t], 3) for t in steps)),
+                 ("bound C_0(1 - lambda)^t", *(fmt(curve.value.proved[t], 3) for t in steps))]
+    blocks.append(Table(("P[h_t != h*] [95% Wilson]", *(f"t = {t}" for t in steps)), rows,
+                        caption=f"{next(iter(summaries.values())).n_trials} trials per learner."))
+    blocks += warning_blocks(runs)
     blocks += figure_blocks
-    available = not (report_bound.missing and runs.missing)
-    return Section("error", title, tuple(blocks), available)
+    return Section("error", title, tuple(blocks))
 
 
 def learning_section(title, summaries, figure_blocks, n_steps):
@@ -256,22 +235,19 @@ def summary_text(problem, structure, bounds, runs, n_steps):
     """The report's main numbers in a few plain-text lines (printed by ``gbs-theory report``)."""
     hs = problem.hypotheses
     lines = [f"{problem.name}: |X| = {hs.n_states}, |A| = {hs.n_actions}, |H| = {hs.n_hypotheses}, N = {hs.n_cells}"]
-    if not structure["neighborhood"].missing:
-        lines.append(f"neighborliness = {structure['neighborhood'].value['neighborliness']}")
-    if not structure["coherence"].missing:
-        c = structure["coherence"].value
-        lines.append(f"c* = {fmt(c.c_star, 6)} (certificate gap {c.gap:.1e})")
+    lines.append(f"neighborliness = {structure['neighborhood'].value['neighborliness']}")
+    c = structure["coherence"].value
+    lines.append(f"c* = {fmt(c.c_star, 6)} (certificate gap {c.gap:.1e})")
     for kind in ("report", "exact"):
-        if kind in bounds and not bounds[kind].missing:
+        if kind in bounds:
             rep, sc = bounds[kind].value["conditions"], bounds[kind].value["sample_complexity"]
             lines.append(f"{_who(kind)}: eps = {fmt(rep.epsilon)}, lambda = {fmt(rep.lambda_theorem2)}, Corollary 1 "
                          f"t >= {fmt(sc.printed)} (C_0 form {fmt(sc.proved)}); Theorem 2 "
                          f"{rep.statement('theorem2').verdict}")
-    if not runs.missing:
-        steps = report_steps(n_steps)
-        lines.append("P[h_t != h*] at t = " + ", ".join(map(str, steps)) + ":")
-        lines += [f"  {label}: " + ", ".join(f"{s.error_rate[t]:.3f}" for t in steps)
-                  for label, s in runs.value["summaries"].items()]
+    steps = report_steps(n_steps)
+    lines.append("P[h_t != h*] at t = " + ", ".join(map(str, steps)) + ":")
+    lines += [f"  {label}: " + ", ".join(f"{s.error_rate[t]:.3f}" for t in steps)
+              for label, s in runs.value["summaries"].items()]
     return "\n".join(lines)
 
 
