@@ -31,7 +31,6 @@ from pathlib import Path
 
 import networkx as nx
 import numpy as np
-from tqdm import tqdm
 
 from proofs_check.registry import run_checks
 
@@ -55,6 +54,7 @@ from .figures import (
 )
 from .folders import writable_folder
 from .metadata import run_metadata
+from .progress import in_terminal, progress_bar
 from .render import to_html, to_markdown
 
 __all__ = ["build_report", "ReportResult", "REPORT_BETA_HAT", "DEFAULT_VERDICT_BUDGET", "VERDICT_IDS"]
@@ -137,7 +137,7 @@ class _Stages:
     def __init__(self, names, cache, progress):
         self.cache = cache
         self.records = []
-        self.bar = tqdm(total=len(names), desc="report", unit="stage", disable=not progress, leave=False)
+        self.bar = progress_bar(len(names), "report", "stage", progress)
 
     def run(self, name, fn):
         self.bar.set_postfix_str(name)
@@ -256,7 +256,8 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
     cache_dir : path-like, optional
         Cache folder (default :func:`gbs_theory.report.cache.default_cache_dir`).
     progress : bool
-        Show progress bars.
+        Show progress on standard error: bars in a terminal, one line per stage elsewhere
+        (:mod:`gbs_theory.report.progress`).
     command : str, optional
         The command line recorded in the metadata.
 
@@ -320,7 +321,7 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
         bound_sections, bounds = stages.run("bounds", lambda: _bounds_sections(problem, noise, structure, delta))
         verdicts = stages.run("verdicts", lambda: _verdicts_section(cache, seed, verdict_budget))
         runs = stages.run("runs", lambda: _runs(problem, noise, structure["coherence"], cache, key, n_trials, n_steps,
-                                                progress))
+                                                in_terminal(progress)))
         body += stages.run("figures", lambda: [
             *_structure_sections(problem, structure, out, figures), *bound_sections, verdicts,
             *_runs_sections(problem, bounds, runs, n_trials, n_steps, out, figures)])

@@ -31,7 +31,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
 
 from .. import strategies
 from .._validation import check_scalar, fail
@@ -43,6 +42,7 @@ from .document import Paragraph, Section, Table, fmt
 from .figures import curves_figure, times_figure, write_figure
 from .folders import writable_folder
 from .metadata import run_metadata
+from .progress import in_terminal, progress_bar
 from .render import to_html, to_markdown
 from .sections import metadata_section
 
@@ -317,6 +317,7 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
         Figure numbers to make (default all).
     cache_dir : path-like, optional
     progress : bool
+        Bars in a terminal, one line per setting elsewhere (:mod:`gbs_theory.report.progress`).
     command : str, optional
 
     Returns
@@ -339,15 +340,16 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     figures, stages = {}, []
     settings = list({s.key: s for f in wanted for s in f.settings}.values())
     runs = {}
-    bar = tqdm(settings, desc="figures", unit="setting", disable=not progress, leave=False)
-    for setting in bar:
+    bar = progress_bar(len(settings), "figures", "setting", progress)
+    for setting in settings:
         bar.set_postfix_str(setting.key)
         start = time.perf_counter()
         hits = len(cache.hits)
         trials = min(n_trials, FIG3_TRIALS) if setting.key.startswith("timing-") else n_trials
-        runs[setting.key] = _run_setting(setting, trials, n_steps, seed, n_problems, cache, progress)
+        runs[setting.key] = _run_setting(setting, trials, n_steps, seed, n_problems, cache, in_terminal(progress))
         stages.append({"stage": f"runs {setting.key}", "seconds": time.perf_counter() - start,
                        "cache": "read back" if len(cache.hits) > hits else "computed"})
+        bar.update()
     bar.close()
     body = [_figure_section(spec, runs, out, figures) for spec in wanted]
     metadata = run_metadata(command or "gbs-theory figures", {
