@@ -2,6 +2,7 @@
 
 import argparse
 import math
+import os
 import sys
 
 from . import __version__
@@ -9,6 +10,7 @@ from .domains import DOMAINS, get_domain
 from .errors import InvalidInputError, SolverError
 from .report import PAPER_FIGURES, build_figures, build_report
 from .report.cache import CACHE_LOCATION
+from .report.document import fmt
 from .report.domain_report import DEFAULT_VERDICT_BUDGET
 
 __all__ = ["main", "build_parser", "EXIT_USAGE", "EXIT_SOLVER"]
@@ -22,7 +24,7 @@ EXIT_SOLVER = 3
 _EPILOG = f"""\
 exit status: 0 success; {EXIT_USAGE} a mistake in the command (the message names the option, the value and
 the rule), found before any long computation; {EXIT_SOLVER} a solver could not reach a certified answer
-(SolverError); 130 interrupted."""
+(SolverError); 130 interrupted; 141 the reader of the output closed it (e.g. | head)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -92,9 +94,10 @@ def _describe(args):
         f"rewards       {problem.rewards.shape[0]} sampled (r* at row {problem.true_reward_index})",
         f"hypotheses    |H| = {hs.n_hypotheses} after merging identical greedy policies",
         f"cells         N = {hs.n_cells}",
-        f"h*            hypothesis {problem.true_hypothesis}, prior mass {hs.prior[problem.true_hypothesis]:.4g}",
+        f"h*            hypothesis {problem.true_hypothesis}, prior mass {fmt(hs.prior[problem.true_hypothesis])}",
         f"Assumption 1  {'holds' if hs.satisfies_assumption1() else 'fails'} (one optimal action per cell)",
-        f"noise         {problem.noise.model}: gamma* = {problem.noise.gamma_star}, beta* = {problem.noise.beta_star}",
+        f"noise         {problem.noise.model}: gamma* = {fmt(problem.noise.gamma_star)}, "
+        f"beta* = {fmt(problem.noise.beta_star)}",
     ]
     print("\n".join(lines))
     return 0
@@ -195,7 +198,7 @@ def _one_line(error):
 
 
 def main(argv=None):
-    """Run the command; returns the exit status (0, or :data:`EXIT_USAGE`, :data:`EXIT_SOLVER`, 130)."""
+    """Run the command; returns the exit status (0, or :data:`EXIT_USAGE`, :data:`EXIT_SOLVER`, 130, 141)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -213,6 +216,10 @@ def main(argv=None):
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader of our output went away (e.g. `| head`): stop quietly, as other commands do.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 if __name__ == "__main__":

@@ -97,7 +97,15 @@ def test_data_files_reproduce_the_plotted_numbers(report):
             labelled = [(lab, x, y) for lab, x, y in lines if not lab.startswith("_")]
             assert labelled
             for label, x, y in labelled:
-                np.testing.assert_array_equal(y, table[label])
+                drawn = ~np.isnan(y)
+                np.testing.assert_array_equal(y[drawn], table[label][drawn])
+                assert (table[label][~drawn] == 0).all(), "only estimates of 0 are left out of a line"
+            for label, x, y in lines:
+                if label.endswith(": upper bound where 0 observed"):
+                    learner = label[1:-len(": upper bound where 0 observed")]
+                    drawn = ~np.isnan(y)
+                    np.testing.assert_array_equal(y[drawn], table[f"{learner} hi"][drawn])
+                    assert (table[learner][drawn] == 0).all()
         else:
             drawing = json.loads(json_path.read_text())
             xy = np.array([[n["x"], n["y"]] for n in drawing["nodes"]])
@@ -131,10 +139,64 @@ def test_verdicts_section_lists_the_checks_of_the_reports_statements(report):
 
     result, _ = report
     section = next(s for s in result.sections if s.key == "verdicts")
-    (table,) = [b for b in section.blocks if isinstance(b, Table)]
-    assert [row[0] for row in table.rows] == list(VERDICT_IDS)
-    assert {row[2] for row in table.rows} <= {"holds", "violated", "holds after repair", "not settled",
-                                              "could not run"}
+    table, meanings = [b for b in section.blocks if isinstance(b, Table)]
+    assert table.header == ("statement", "verdict", "instances", "search", "worst margin", "witnesses")
+    assert len(table.rows) == len(VERDICT_IDS)
+    verdicts = {"holds", "violated", "holds after repair", "not settled"}
+    assert {row[1] for row in table.rows} <= verdicts and {row[0] for row in meanings.rows} == verdicts
+    for cid, row in zip(VERDICT_IDS, table.rows):
+        saved = json.loads((result.out / "data" / "verdicts" / f"{cid}.json").read_text())
+        assert row[0].endswith(saved["statement"].partition(": ")[2] or saved["statement"])
+        assert row[1] == saved["verdict"] and row[2] == str(saved["instances"])
+        assert f"data/verdicts/{cid}.json" in row[5]
+        assert "|" not in row[3] or "alg1_printed|" not in row[3]
+
+
+def test_error_figure_does_not_draw_estimates_of_zero_and_tells_the_bounds_apart():
+    from gbs_theory.report.figures import error_bound_figure
+
+    table = {"t": np.arange(4), "A": np.array([1.0, 0.5, 0.0, 0.0]), "A lo": np.array([0.8, 0.3, 0.0, 0.0]),
+             "A hi": np.array([1.0, 0.7, 0.16, 0.16]), "printed": np.full(4, 3.0), "proof": np.full(4, 2.0)}
+    fig = error_bound_figure(table, ["A"], ["printed", "proof"], floor=0.01)
+    lines = {ln.get_label(): ln for ln in fig.axes[0].lines}
+    np.testing.assert_array_equal(lines["A"].get_ydata(), [1.0, 0.5, np.nan, np.nan])
+    np.testing.assert_array_equal(lines["_A: upper bound where 0 observed"].get_ydata(), [np.nan, np.nan, 0.16, 0.16])
+    printed, proof = lines["printed"], lines["proof"]
+    assert (printed.get_linestyle(), printed.get_color()) != (proof.get_linestyle(), proof.get_color())
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert legend == ["A", "printed", "proof", "where 0 observed: 95% upper bound"]
+
+
+def _statement(applies, conditions_hold, printed_hypotheses_hold, scope=None):
+    from types import SimpleNamespace
+
+    return SimpleNamespace(applies=applies, conditions_hold=conditions_hold,
+                           printed_hypotheses_hold=printed_hypotheses_hold, scope=scope)
+
+
+@pytest.mark.parametrize("statement, words", [
+    (_statement(True, True, True, "for Algorithm 1 testing W > c*"), "applies, for Algorithm 1 testing W > c*"),
+    (_statement(True, True, True), "applies"),
+    (_statement(False, True, True), "not established: every condition holds, but its proof has a gap whatever the "
+                                    "input"),
+    (_statement(False, False, True), "not established: its printed hypotheses hold, but a condition its proof needs "
+                                     "fails, so the paper's proof does not cover this case"),
+    (_statement(False, False, False), "does not apply: one of its printed hypotheses fails"),
+])
+def test_statement_verdicts_are_worded_without_contradiction(statement, words):
+    from gbs_theory.report.sections import statement_verdict
+
+    assert statement_verdict(statement) == words
+
+
+def test_vacuous_theorem2_is_said_in_the_error_figures_title_and_caption(tmp_path):
+    result = build_report("random", tmp_path / "r", n_trials=3, n_steps=3, verdict_budget=0,
+                          cache_dir=tmp_path / "cache", progress=False)
+    title = result.figures["error_vs_bound"].axes[0].get_title()
+    assert "Theorem 2 is vacuous here" in title
+    figure = next(b for s in result.sections if s.key == "error" for b in s.blocks if isinstance(b, Figure))
+    assert "No bound is drawn: Theorem 2 says nothing for this learner" in figure.caption
+    assert "-3.98e-11" not in result.markdown.read_text()
 
 
 def test_metadata_records_version_seed_parameters_and_stage_times(report):
@@ -186,9 +248,17 @@ def test_rendering_escapes_and_formats():
 
 @pytest.mark.parametrize("value, expected", [(True, "yes"), (3, "3"), (2.0, "2"), (0.123456, "0.1235"),
                                              (float("inf"), "inf"), (float("nan"), "nan"), ("abc", "abc"),
-                                             (np.float64(1e-7), "1e-07")])
+                                             (np.float64(1e-7), "1e-07"), (0.09999999999999998, "0.1"),
+                                             (-0.0, "0"), (-1e-17, "-1e-17"), (30.000000001, "30"),
+                                             (1234567.0, "1.235e+06"), (np.int64(7), "7"), (-0.25, "-0.25")])
 def test_fmt(value, expected):
     assert fmt(value) == expected
+
+
+@pytest.mark.parametrize("value, zero, expected", [(-3.98e-11, 4.3e-9, "0"), (4.3e-9, 4.3e-9, "0"),
+                                                   (1e-8, 4.3e-9, "1e-08"), (-1e-17, 1e-12, "0")])
+def test_fmt_prints_values_within_their_resolution_as_zero(value, zero, expected):
+    assert fmt(value, zero=zero) == expected
 
 
 def test_cache_computes_once_per_key_and_recomputes_when_disabled(tmp_path):

@@ -5,6 +5,8 @@ figures). :mod:`gbs_theory.report.render` turns the same document
 into a self-contained HTML page and a Markdown page, so the two always say the same.
 """
 
+import math
+import numbers
 from dataclasses import dataclass, field
 
 __all__ = ["Paragraph", "Table", "Figure", "Section", "fmt"]
@@ -85,20 +87,43 @@ class Section:
     available: bool = True
 
 
-def fmt(value, digits=4):
-    """Format a number for a table: integers exactly, floats with ``digits`` significant digits."""
+def fmt(value, digits=4, *, zero=0.0):
+    """A number as a reader should see it: to the digits that mean something, and no more.
+
+    Parameters
+    ----------
+    value : object
+        A bool (``yes``/``no``), an integer (exactly), a real number, or anything else
+        (``str(value)``).
+    digits : int, default 4
+        Significant digits of a real number; float noise beyond them is dropped, so
+        ``0.09999999999999998`` prints as ``0.1`` and ``30.000000001`` as ``30``.
+    zero : float, default 0
+        Resolution of the value: ``|value| <= zero`` prints as ``0`` (e.g. a coherence
+        ``c* = -3.98e-11`` certified within a gap of ``4.3e-9``). ``-0`` always prints as ``0``.
+
+    Returns
+    -------
+    str
+    """
     if isinstance(value, bool):
         return "yes" if value else "no"
-    if isinstance(value, int):
-        return str(value)
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
     try:
         x = float(value)
     except (TypeError, ValueError):
         return str(value)
-    if x != x:
+    if math.isnan(x):
         return "nan"
-    if x in (float("inf"), float("-inf")):
+    if math.isinf(x):
         return "inf" if x > 0 else "-inf"
-    if x == int(x) and abs(x) < 1e15:
-        return str(int(x))
-    return f"{x:.{digits}g}"
+    if abs(x) <= zero or x == 0:
+        return "0"
+    text = f"{x:.{digits}g}"
+    rounded = float(text)
+    if rounded == 0:
+        return "0"
+    if rounded == int(rounded) and abs(rounded) < 10 ** digits:
+        return str(int(rounded))
+    return text

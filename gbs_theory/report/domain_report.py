@@ -45,7 +45,7 @@ from ..problem import Problem
 from ..strategies import GBS, IQBC, RandomQueries
 from . import sections
 from .cache import Cache
-from .document import Paragraph, Section
+from .document import Paragraph, Section, fmt
 from .figures import (
     curves_figure,
     error_bound_figure,
@@ -56,6 +56,7 @@ from .folders import writable_folder
 from .metadata import run_metadata
 from .progress import in_terminal, progress_bar
 from .render import to_html, to_markdown
+from .sections import statement_verdict
 
 __all__ = ["build_report", "ReportResult", "REPORT_BETA_HAT", "DEFAULT_VERDICT_BUDGET", "VERDICT_IDS"]
 
@@ -207,8 +208,8 @@ def _noise_note(noise, chosen_by_default):
         return ("The learner uses the exact noise model (betahat = beta*), as in the paper's experiments; with it "
                 "epsilon = 0 and Theorem 2's bound does not decay (claim 4).")
     why = " (this report's default, chosen so that Theorem 2 can bite)" if chosen_by_default else ""
-    return (f"The learner assumes betahat = {sections.fmt(np.max(noise.beta_hat))} while the expert errs with "
-            f"beta* = {sections.fmt(np.max(noise.beta_star))}{why}; the paper's exact model (betahat = beta*) is "
+    return (f"The learner assumes betahat = {fmt(np.max(noise.beta_hat))} while the expert errs with "
+            f"beta* = {fmt(np.max(noise.beta_star))}{why}; the paper's exact model (betahat = beta*) is "
             "shown beside it in the bounds section.")
 
 
@@ -319,11 +320,12 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
         body = [sections.problem_section(problem, noise, _noise_note(noise, chosen_by_default))]
         structure = stages.run("structure", lambda: _structure(problem, cache, key))
         bound_sections, bounds = stages.run("bounds", lambda: _bounds_sections(problem, noise, structure, delta))
-        verdicts = stages.run("verdicts", lambda: _verdicts_section(cache, seed, verdict_budget))
+        verdicts = stages.run("verdicts", lambda: _verdicts(cache, seed, verdict_budget))
         runs = stages.run("runs", lambda: _runs(problem, noise, structure["coherence"], cache, key, n_trials, n_steps,
                                                 in_terminal(progress)))
         body += stages.run("figures", lambda: [
-            *_structure_sections(problem, structure, out, figures), *bound_sections, verdicts,
+            *_structure_sections(problem, structure, out, figures), *bound_sections,
+            _verdicts_section(verdicts, verdict_budget, seed, out),
             *_runs_sections(problem, bounds, runs, n_trials, n_steps, out, figures)])
         metadata = run_metadata(command or f"gbs-theory report --domain {name}", {
             **source, "seed": seed, "n_trials": n_trials, "n_steps": n_steps, "use_cache": use_cache,
@@ -390,7 +392,8 @@ def _bound_numbers(problem, noise, structure, delta):
     report = bounds_module.conditions(hs, noise, problem.true_hypothesis,
                                       c_star=structure["coherence"].value.c_star,
                                       neighborliness=structure["neighborhood"].value["neighborliness"])
-    return {"noise": noise, "conditions": report, "epsilon": bounds_module.epsilon(noise),
+    return {"noise": noise, "conditions": report, "c_star_gap": structure["coherence"].value.gap,
+            "epsilon": bounds_module.epsilon(noise),
             "epsilon_printed": bounds_module.epsilon_printed(noise),
             "sample_complexity": bounds_module.sample_complexity(delta, report.lambda_theorem2, hs.n_hypotheses,
                                                                  float(hs.prior[problem.true_hypothesis]))}
@@ -403,23 +406,35 @@ def _bounds_sections(problem, noise, structure, delta):
     return [sections.conditions_section(bounds), sections.bounds_section(bounds, delta)], bounds
 
 
-def _verdicts_section(cache, seed, budget):
+def _verdicts(cache, seed, budget):
     """The verdicts of ``proofs_check`` on the statements this report relies on, within ``budget`` instances.
 
-    A budget of 0 skips them (a quick report); the section then says so.
+    None for a budget of 0 (a quick report).
     """
     if budget == 0:
-        return Section("verdicts", sections.VERDICTS_TITLE, (Paragraph(
-            "Not run: the verdict budget is 0 instances (`--verdict-budget 0`). Run `proofs-check` for every "
-            "statement's verdict."),), available=False)
+        return None
 
     def run():
         results, errors = run_checks(VERDICT_IDS, budget=budget, seed=seed)
         return {"results": results, "errors": errors}
 
-    outcome = cache.get_or_compute("verdicts", {"ids": VERDICT_IDS, "budget": budget, "seed": seed},
-                                   lambda: _capture(run))
-    return sections.verdicts_section(outcome, budget, seed)
+    return cache.get_or_compute("verdicts", {"ids": VERDICT_IDS, "budget": budget, "seed": seed},
+                                lambda: _capture(run))
+
+
+def _verdicts_section(outcome, budget, seed, out):
+    """The verdicts table; each check's full result (evidence, witnesses) is written to ``data/verdicts/<id>.json``."""
+    if outcome is None:
+        return Section("verdicts", sections.VERDICTS_TITLE, (Paragraph(
+            "Not run: the verdict budget is 0 instances (`--verdict-budget 0`). Run `proofs-check` for every "
+            "statement's verdict."),), available=False)
+    folder = out / "data" / "verdicts"
+    folder.mkdir(parents=True, exist_ok=True)
+    files = {}
+    for cid, result in outcome.value["results"].items():
+        files[cid] = f"data/verdicts/{cid}.json"
+        (out / files[cid]).write_text(json.dumps(result.to_dict(), indent=1, default=str))
+    return sections.verdicts_section(outcome, budget, seed, files)
 
 
 def _learners(coherence_outcome):
@@ -462,14 +477,22 @@ def _runs_sections(problem, bounds, runs, n_trials, n_steps, out, figures):
         np.arange(n_steps + 1), report_bound.value["conditions"].lambda_theorem2, hs.n_hypotheses,
         float(hs.prior[problem.true_hypothesis])))
     table, empirical, drawn = _error_table(report_bound, curve, runs)
-    fig = error_bound_figure(table, empirical, drawn, floor=0.5 / n_trials,
-                             title=f"{problem.name}: Theorem 2 against P[h_t != h*]")
+    theorem2 = report_bound.value["conditions"].statement("theorem2")
+    if theorem2.applies:
+        title = f"{problem.name}: Theorem 2's bound against P[h_t != h*]"
+        about_bound = ("Bound curves: Theorem 2 as printed, |H|(1 - lambda)^t (black, dashed), and as its proof "
+                       "gives it, C_0(1 - lambda)^t (red, dash-dot; claim 5).")
+    else:
+        title = f"{problem.name}: P[h_t != h*] (Theorem 2 is vacuous here: no bound to draw)"
+        about_bound = (f"No bound is drawn: Theorem 2 says nothing for this learner ({statement_verdict(theorem2)}; "
+                       f"lambda = {fmt(report_bound.value['conditions'].lambda_theorem2)}).")
+    fig = error_bound_figure(table, empirical, drawn, floor=0.5 / n_trials, title=title)
     figures["error_vs_bound"] = fig
     blocks_error = [write_figure(
         fig, out, "error_vs_bound",
-        f"Empirical P[h_t != h*] over {n_trials} trials with 95% Wilson intervals (shaded), log scale; "
-        f"estimates of 0 sit on the bottom edge. Black: Theorem 2's bound as printed, |H|(1 - lambda)^t, and "
-        f"as its proof gives it, C_0(1 - lambda)^t (claim 5), where they say something.", table)]
+        f"Empirical P[h_t != h*] over {n_trials} trials with 95% Wilson intervals (shaded), log scale. Where no "
+        f"trial erred the estimate 0 is not drawn: a dotted line with triangles marks the 95% upper bound there. "
+        f"{about_bound}", table)]
     summaries = runs.value["summaries"]
     blocks_learning = []
     for name, metric, ylabel in (("accuracy", "accuracy", "accuracy (x n. states)"),
@@ -491,8 +514,8 @@ def _error_table(report_bound, curve, runs):
     drawn = []
     table = {}
     if report_bound.value["conditions"].statement("theorem2").applies:
-        table = {"t": curve.value.t, "|H|(1-lambda)^t (printed)": curve.value.printed,
-                 "C_0(1-lambda)^t (proof)": curve.value.proved}
+        table = {"t": curve.value.t, "Theorem 2 as printed, |H|(1-lambda)^t": curve.value.printed,
+                 "Theorem 2's proof, C_0(1-lambda)^t": curve.value.proved}
         drawn = list(table)[1:]
     empirical = []
     for label, s in runs.value["summaries"].items():

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure as MplFigure
+from matplotlib.lines import Line2D
 
 from .document import Figure
 
@@ -141,8 +142,17 @@ def curves_figure(table, x, series, *, ylabel, title="", log=False, floor=None, 
     return fig
 
 
+BOUND_STYLES = (("--", "black"), ("-.", "#b2182b"), (":", "#2166ac"))
+"""Line style and colour of the bound curves of :func:`error_bound_figure`, in order (printed form first)."""
+
+
 def error_bound_figure(table, empirical, bounds, *, floor, title=""):
     """Empirical ``P[h_t != h*]`` with Wilson bands against bound curves, on a log scale.
+
+    An estimate of 0 cannot be drawn on a log scale and is not a measurement of 0 either:
+    where a learner's estimate is 0 its line stops, and a dotted line of its colour with
+    down-triangles shows the 95% Wilson upper bound there instead (the error is below it).
+    Bound curves are drawn in distinct styles and colours (:data:`BOUND_STYLES`), labelled.
 
     Parameters
     ----------
@@ -151,15 +161,20 @@ def error_bound_figure(table, empirical, bounds, *, floor, title=""):
         ``"<label> lo"``, ``"<label> hi"``; for each label in ``bounds`` one column.
     empirical, bounds : sequence of str
     floor : float
-        Bottom of the y axis (half a trial's worth of probability, say); zero estimates are
-        drawn at that edge.
+        Bottom of the y axis (half a trial's worth of probability, say).
     """
     fig, (ax,) = _axes(width=9.0, height=4.8)
+    t = np.asarray(table["t"])
     for s in empirical:
-        (line,) = ax.plot(table["t"], table[s], label=s, lw=1.5)
-        ax.fill_between(table["t"], table[f"{s} lo"], table[f"{s} hi"], color=line.get_color(), alpha=0.08, lw=0)
-    for s, style in zip(bounds, ("--", ":", "-.")):
-        ax.plot(table["t"], table[s], style, color="black", lw=1.4, label=s)
+        rate, hi = np.asarray(table[s], float), np.asarray(table[f"{s} hi"], float)
+        seen = rate > 0
+        (line,) = ax.plot(t, np.where(seen, rate, np.nan), label=s, lw=1.5)
+        ax.fill_between(t, table[f"{s} lo"], hi, where=seen, color=line.get_color(), alpha=0.08, lw=0)
+        if not seen.all():
+            ax.plot(t, np.where(seen, np.nan, hi), ":", marker="v", markevery=max(1, len(t) // 12), ms=4,
+                    color=line.get_color(), lw=1.0, label=f"_{s}: upper bound where 0 observed")
+    for s, (style, colour) in zip(bounds, BOUND_STYLES):
+        ax.plot(t, table[s], style, color=colour, lw=2.0, label=s)
     ax.set_yscale("log", nonpositive="clip")
     ax.set_ylim(floor, 2.0)
     ax.axhline(1.0, color="grey", lw=0.8)
@@ -167,7 +182,11 @@ def error_bound_figure(table, empirical, bounds, *, floor, title=""):
     ax.set_ylabel("P[h_t != h*]")
     ax.set_title(title)
     ax.grid(True, alpha=0.3, which="both")
-    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    handles, labels = ax.get_legend_handles_labels()
+    if any(not (np.asarray(table[s]) > 0).all() for s in empirical):
+        handles.append(Line2D([], [], ls=":", marker="v", color="grey"))
+        labels.append("where 0 observed: 95% upper bound")
+    ax.legend(handles, labels, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 

@@ -7,13 +7,15 @@ formatting. Figures are drawn by :mod:`gbs_theory.report.figures` from tables wh
 column is a library result.
 """
 
+import re
+
 import numpy as np
 
 from .document import Paragraph, Section, Table, fmt
 
 __all__ = ["problem_section", "structure_section", "conditions_section", "bounds_section", "verdicts_section",
            "error_section", "learning_section", "summary_text", "metadata_section", "noise_rows", "warning_blocks",
-           "report_steps"]
+           "report_steps", "statement_verdict", "first_sentence", "VERDICT_MEANINGS"]
 
 
 def noise_rows(noise):
@@ -81,13 +83,13 @@ def structure_section(hs, neighborhood, coherence, graph_figure, max_cells):
                                 f"{max_cells} can show legibly."))
     c = coherence.value
     lower, upper = c.c_star_bounds
-    rows = [("c* = max_a c_a", fmt(c.c_star, 6)),
-            ("certified lower bound max_a min_i (q_a^T M_a)_i", fmt(lower, 8)),
-            ("certified upper bound max_a max_h (M_a mu_a)_h", fmt(upper, 8)),
-            ("certificate gap max_a (upper_a - lower_a)", f"{c.gap:.2e}"),
+    rows = [("c* = max_a c_a (0 when within the certificate gap)", fmt(c.c_star, 6, zero=c.gap)),
+            ("certified lower bound max_a min_i (q_a^T M_a)_i", fmt(lower, 6)),
+            ("certified upper bound max_a max_h (M_a mu_a)_h", fmt(upper, 6)),
+            ("certificate gap max_a (upper_a - lower_a)", fmt(c.gap, 2)),
             ("c* < 1 (else lambda = 0, claim 9)", fmt(bool(c.c_star < 1))),
             ("solve time (s)", f"{c.wall_time:.3g}")]
-    rows += [(f"c_a for action {a} (game reduced to {r} x {k}, {g.method})", fmt(v, 6))
+    rows += [(f"c_a for action {a} (game reduced to {r} x {k}, {g.method})", fmt(v, 6, zero=c.gap))
              for a, (v, (r, k), g) in enumerate(zip(c.per_action, c.reduced_shapes, c.games))]
     blocks.append(Table(("coherence (the LP of Section 1)", "value"), rows))
     blocks += warning_blocks(coherence)
@@ -107,13 +109,14 @@ def conditions_section(bounds):
     title = "Conditions of the theorems"
     report = bounds["report"].value["conditions"]
     blocks = [Paragraph(f"|H| = {report.n_hypotheses}, N = {report.n_cells}, m = {report.n_actions}, noise model "
-                        f"{report.noise_model}; eps = {fmt(report.epsilon, 6)}, c* = {fmt(report.c_star, 6)}, "
+                        f"{report.noise_model}; eps = {fmt(report.epsilon, 6)}, "
+                        f"c* = {fmt(report.c_star, 6, zero=bounds['report'].value['c_star_gap'])}, "
                         f"neighborliness = {report.neighborliness}, C_0 = {fmt(report.c0, 6)}.")]
     kinds = [k for k in ("report", "exact") if k in bounds]
     for kind in kinds:
         rep = bounds[kind].value["conditions"]
-        blocks.append(Table(("statement", "verdict", "why not"),
-                            [(s.title, s.verdict, " ".join(s.reasons) or "-") for s in rep.statements],
+        blocks.append(Table(("statement", "here", "why not"),
+                            [(s.title, statement_verdict(s), " ".join(s.reasons) or "-") for s in rep.statements],
                             caption=f"Statements, for {_who(kind)}."))
     blocks.append(Table(("condition", "holds", "value", "needed by", "why it matters"),
                         [(c.label, "yes" if c.holds else "**no**", c.detail, ", ".join(c.used_by) or "-", c.why)
@@ -123,6 +126,24 @@ def conditions_section(bounds):
     if caveats:
         blocks.append(Paragraph("Caveats, whatever the input: " + " ".join(caveats)))
     return Section("conditions", title, tuple(blocks))
+
+
+def statement_verdict(statement):
+    """What a :class:`~gbs_theory.bounds.StatementReport` says, in words that do not contradict each other.
+
+    Four cases: the statement applies (within its scope); every condition holds but its
+    proof has a gap whatever the input; the paper's printed hypotheses hold but its proof
+    needs a condition that fails, so the statement is printed for this case but not
+    established; a printed hypothesis fails, so the statement says nothing here.
+    """
+    if statement.applies:
+        return "applies" + (f", {statement.scope}" if statement.scope else "")
+    if statement.conditions_hold:
+        return "not established: every condition holds, but its proof has a gap whatever the input"
+    if statement.printed_hypotheses_hold:
+        return ("not established: its printed hypotheses hold, but a condition its proof needs fails, so the "
+                "paper's proof does not cover this case")
+    return "does not apply: one of its printed hypotheses fails"
 
 
 def _range(v, digits=4):
@@ -141,7 +162,7 @@ def bounds_section(bounds, delta):
         ("betahat", *(_range(values[k]["noise"].beta_hat) for k in kinds)),
         ("epsilon, eq. (9) closed form", *(_range(values[k]["epsilon"]) for k in kinds)),
         ("epsilon, Appendix A.3 factorisation as printed", *(_range(values[k]["epsilon_printed"]) for k in kinds)),
-        ("c*", *(fmt(rep[k].c_star, 6) for k in kinds)),
+        ("c*", *(fmt(rep[k].c_star, 6, zero=values[k]["c_star_gap"]) for k in kinds)),
         ("lambda, Theorem 2 = eps min((1 - c*)/2, 1/4)", *(fmt(rep[k].lambda_theorem2) for k in kinds)),
         ("lambda, Corollaries 2-3 = eps (1 - c*)/2", *(fmt(rep[k].lambda_corollary2) for k in kinds)),
         ("C_0 = (1 - p_0(h*))/p_0(h*)", *(fmt(rep[k].c0) for k in kinds)),
@@ -154,10 +175,10 @@ def bounds_section(bounds, delta):
     for k in kinds:
         theorem2 = rep[k].statement("theorem2")
         if theorem2.applies:
-            blocks.append(Paragraph(f"For {_who(k)} Theorem 2 applies ({theorem2.verdict}) and its bound decays: "
+            blocks.append(Paragraph(f"For {_who(k)} Theorem 2 {statement_verdict(theorem2)}, and its bound decays: "
                                     f"lambda = {fmt(rep[k].lambda_theorem2)} > 0."))
         else:
-            blocks.append(Paragraph(f"**Vacuous** for {_who(k)}: Theorem 2 {theorem2.verdict}. "
+            blocks.append(Paragraph(f"**Vacuous** for {_who(k)}: Theorem 2: {statement_verdict(theorem2)}. "
                                     + " ".join(theorem2.reasons)))
         blocks += warning_blocks(bounds[k])
     return Section("bounds", title, tuple(blocks))
@@ -166,19 +187,53 @@ def bounds_section(bounds, delta):
 VERDICTS_TITLE = "Verdicts of proofs-check on these statements"
 
 
-def verdicts_section(outcome, budget, seed):
-    """The verdicts of ``proofs_check`` (statement, verdict, instances, margin, evidence) that bear on the report."""
-    title = VERDICTS_TITLE
+VERDICT_MEANINGS = (
+    ("holds", "no instance broke the statement as printed (for a claim: the numbers confirm it)"),
+    ("violated", "an instance breaks it, re-verified in exact arithmetic, and no repaired form held"),
+    ("holds after repair", "the printed form is broken, and the repaired form stated beside it held everywhere"),
+    ("not settled", "the instances within the budget decided neither way; a larger budget may"),
+)
+"""The verdicts ``proofs_check`` gives, and what each means."""
+
+
+def first_sentence(text):
+    """The first sentence of ``text`` (up to a full stop followed by a capital), e.g. the kind of a search."""
+    return re.split(r"(?<=[a-z0-9)\]])\. (?=[A-Z])", text.strip(), maxsplit=1)[0].rstrip(".") + "."
+
+
+def _statement_cell(result):
+    """``**Title**: sentence``, without repeating a title the sentence already starts with."""
+    head, sep, rest = result.statement.partition(": ")
+    if sep and head.split()[:2] == result.title.split()[:2]:
+        return f"**{head}**: {rest}"
+    return f"**{result.title}**: {result.statement}"
+
+
+def _shorten(text, limit=220):
+    return text if len(text) <= limit else text[:limit].rsplit(" ", 1)[0] + " ..."
+
+
+def verdicts_section(outcome, budget, seed, files):
+    """The verdicts of ``proofs_check`` on the statements the report relies on, as a table.
+
+    Each row: the statement's sentence, the verdict, the instances evaluated, the kind of
+    search (first sentence of its evidence), the worst margin of the printed form, and the
+    file holding the full evidence and the witnesses. ``files`` maps a check id to that file.
+    """
     results, errors = outcome.value["results"], outcome.value["errors"]
-    rows = [(r.id, r.title, r.verdict, r.instances, "-" if r.worst_margin is None else fmt(r.worst_margin),
-             r.evidence) for r in results.values()]
-    rows += [(cid, "-", "could not run", "-", "-", text.strip().splitlines()[-1]) for cid, text in errors.items()]
-    blocks = [Paragraph(f"Checked by `proofs_check` within a budget of {budget} instances (seed {seed}) on small instances it "
-                        "searches for, exact where possible; `proofs-check` gives every statement with its "
-                        "witnesses, with a larger budget. A margin below 0 means the printed statement was "
-                        "broken somewhere."),
-              Table(("id", "statement", "verdict", "instances", "worst margin", "evidence"), rows)]
-    return Section("verdicts", title, tuple(blocks + warning_blocks(outcome)))
+    rows = [(_statement_cell(r), r.verdict, r.instances, _shorten(first_sentence(r.evidence)),
+             "-" if r.worst_margin is None else fmt(r.worst_margin, 3, zero=1e-12),
+             f"{len(r.witnesses)} in `{files[r.id]}`" if r.witnesses else f"none; evidence in `{files[r.id]}`")
+            for r in results.values()]
+    rows += [(f"**{cid}**", "could not run", "-", text.strip().splitlines()[-1], "-", "-")
+             for cid, text in errors.items()]
+    blocks = [Paragraph(f"Checked by `proofs_check` on small instances it searches for, exact where possible, "
+                        f"within a budget of {budget} instances (seed {seed}); `proofs-check` checks every "
+                        "statement with a larger budget. The worst margin is that of the printed statement over "
+                        "the instances: below 0, some instance broke it."),
+              Table(("statement", "verdict", "instances", "search", "worst margin", "witnesses"), rows),
+              Table(("verdict", "meaning"), VERDICT_MEANINGS)]
+    return Section("verdicts", VERDICTS_TITLE, tuple(blocks + warning_blocks(outcome)))
 
 
 def report_steps(n_steps):
@@ -195,14 +250,14 @@ def error_section(title, report_bound, curve, runs, figure_blocks):
     blocks = []
     theorem2 = report_bound.value["conditions"].statement("theorem2")
     if not theorem2.applies:
-        blocks.append(Paragraph(f"**Theorem 2 says nothing here** ({theorem2.verdict}), so its curve is not "
-                                "drawn; the empirical error is shown alone. " + " ".join(theorem2.reasons)))
+        blocks.append(Paragraph(f"**Theorem 2 says nothing here** ({statement_verdict(theorem2)}), so its curve is "
+                                "not drawn; the empirical error is shown alone. " + " ".join(theorem2.reasons)))
     else:
         b = curve.value
         form = ("only the proof's C_0 form holds (C_0 > |H|, claim 5)" if theorem2.constant == "C_0" else
                 "the printed form follows from the proof's C_0 form")
         blocks.append(Paragraph(
-            f"Theorem 2 {theorem2.verdict}: P[h_t != h*] <= |H|(1 - lambda)^t with |H| = {b.n_hypotheses}, "
+            f"Theorem 2 {statement_verdict(theorem2)}: P[h_t != h*] <= |H|(1 - lambda)^t with |H| = {b.n_hypotheses}, "
             f"lambda = {fmt(b.lam)}; its proof gives C_0(1 - lambda)^t with C_0 = (1 - p_0(h*))/p_0(h*) = "
             f"{fmt(b.c0)}; here {form}. The theorem's scope is Algorithm 1 testing W > c* (claim 6), the "
             f"'v1 repaired' learner; the others are shown for comparison."))
@@ -237,13 +292,13 @@ def summary_text(problem, structure, bounds, runs, n_steps):
     lines = [f"{problem.name}: |X| = {hs.n_states}, |A| = {hs.n_actions}, |H| = {hs.n_hypotheses}, N = {hs.n_cells}"]
     lines.append(f"neighborliness = {structure['neighborhood'].value['neighborliness']}")
     c = structure["coherence"].value
-    lines.append(f"c* = {fmt(c.c_star, 6)} (certificate gap {c.gap:.1e})")
+    lines.append(f"c* = {fmt(c.c_star, 6, zero=c.gap)} (certificate gap {fmt(c.gap, 2)})")
     for kind in ("report", "exact"):
         if kind in bounds:
             rep, sc = bounds[kind].value["conditions"], bounds[kind].value["sample_complexity"]
             lines.append(f"{_who(kind)}: eps = {fmt(rep.epsilon)}, lambda = {fmt(rep.lambda_theorem2)}, Corollary 1 "
                          f"t >= {fmt(sc.printed)} (C_0 form {fmt(sc.proved)}); Theorem 2 "
-                         f"{rep.statement('theorem2').verdict}")
+                         f"{statement_verdict(rep.statement('theorem2'))}")
     steps = report_steps(n_steps)
     lines.append("P[h_t != h*] at t = " + ", ".join(map(str, steps)) + ":")
     lines += [f"  {label}: " + ", ".join(f"{s.error_rate[t]:.3f}" for t in steps)
