@@ -64,6 +64,12 @@ def _beta_hat(text):
     return value
 
 
+def _folder(text):
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"must be a folder path; got {text!r}")
+    return text
+
+
 def _one_of(options, what):
     def parse(text):
         if text not in options:
@@ -126,7 +132,7 @@ def _add_common(parser, *, steps_help, steps_default):
                         help="Monte-Carlo trials per learner (default 200)")
     parser.add_argument("--steps", type=_positive, default=steps_default, metavar="N", help=steps_help)
     parser.add_argument("--seed", type=_seed, default=0, metavar="N", help="random seed, >= 0 (default 0)")
-    parser.add_argument("--cache-dir", default=None, metavar="DIR",
+    parser.add_argument("--cache-dir", type=_folder, default=None, metavar="DIR",
                         help=f"cache folder (default: {CACHE_LOCATION}). Results are keyed by "
                              "their parameters and a hash of the package's source, so edited code never reads "
                              "back stale results")
@@ -156,7 +162,7 @@ def build_parser():
     report = command("report", "theory against empirics for one domain: HTML and Markdown report")
     report.add_argument("--domain", type=_domain, default="chain", metavar="NAME",
                         help=f"one of {domains} (default chain)")
-    report.add_argument("--out", default=None, metavar="DIR",
+    report.add_argument("--out", type=_folder, default=None, metavar="DIR",
                         help="output folder, created if needed (default: a folder named after the domain)")
     _add_common(report, steps_help="queries per trial (default 100)", steps_default=100)
     report.add_argument("--beta-hat", type=_beta_hat, default=None, metavar="B",
@@ -168,7 +174,7 @@ def build_parser():
     report.set_defaults(func=_report)
 
     figures = command("figures", "regenerate the paper's Figures 1-4, 8, 10 and 11")
-    figures.add_argument("--out", default="figures", metavar="DIR", help="output folder (default: ./figures)")
+    figures.add_argument("--out", type=_folder, default="figures", metavar="DIR", help="output folder (default: ./figures)")
     _add_common(figures, steps_default=None,
                 steps_help="cap on the queries per trial (default: each figure's own, 50 or 100)")
     figures.add_argument("--mdps", type=_positive, default=10, metavar="N",
@@ -208,6 +214,8 @@ def main(argv=None):
         return args.func(args)
     except InvalidInputError as e:
         option = _option_named(str(e))
+        if option == "--cache-dir" and args.cache_dir is None:
+            option = f"the cache folder ({CACHE_LOCATION}; --cache-dir not given)"
         print(f"{prog}: error: {option + ': ' if option else ''}{_one_line(e)}", file=sys.stderr)
         return EXIT_USAGE
     except SolverError as e:

@@ -16,9 +16,9 @@ from gbs_theory.errors import SolverError
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _run(args, tmp_path, **kwargs):
+def _run(args, tmp_path, env_cache=None, **kwargs):
     """``python -m gbs_theory.cli *args`` in ``tmp_path`` with this checkout first on the path and its own cache."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT), "GBS_THEORY_CACHE": str(tmp_path / "cache")}
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "GBS_THEORY_CACHE": env_cache or str(tmp_path / "cache")}
     return subprocess.run([sys.executable, "-m", "gbs_theory.cli", *args], capture_output=True, text=True,
                           cwd=tmp_path, env=env, timeout=600, **kwargs)
 
@@ -85,6 +85,8 @@ ERROR_ROWS = [
     (["figures", "--cache-dir", A_FILE], "gbs-theory figures: error: --cache-dir: The 'cache_dir' parameter of "
                                          "build_figures must be a folder (it is created if missing); got 'a-file', "
                                          "an existing file instead."),
+    (["report", "--out", ""], "gbs-theory report: error: --out: must be a folder path; got ''"),
+    (["figures", "--cache-dir", " "], "gbs-theory figures: error: --cache-dir: must be a folder path; got ' '"),
     (["report", "--beta-hat", "0"], f"gbs-theory report: error: {BETA} '0'"),
     (["report", "--beta-hat", "1"], f"gbs-theory report: error: {BETA} '1'"),
     (["report", "--beta-hat", "2"], f"gbs-theory report: error: {BETA} '2'"),
@@ -144,6 +146,16 @@ def test_every_mistake_is_one_line_on_stderr_with_status_2(index, error_runs):
     assert not re.search(r"\b_\w+|invalid \w+ value", proc.stderr), "internal names leak into the message"
     assert proc.stdout == ""
     assert not (tmp_path / "cache").exists() or not any((tmp_path / "cache").rglob("*.pkl"))
+
+
+def test_a_cache_folder_from_the_environment_is_named_as_such(tmp_path):
+    (tmp_path / A_FILE).write_text("")
+    proc = _run(["report", "--quiet"], tmp_path, env_cache=str(tmp_path / A_FILE))
+    assert proc.returncode == EXIT_USAGE and "Traceback" not in proc.stderr
+    assert proc.stderr.splitlines() == [
+        "gbs-theory report: error: the cache folder ($GBS_THEORY_CACHE if set, else $XDG_CACHE_HOME/gbs-theory (by "
+        "default ~/.cache/gbs-theory); --cache-dir not given): The 'cache_dir' parameter of build_report must be a "
+        f"folder (it is created if missing); got '{tmp_path / A_FILE}', an existing file instead."]
 
 
 def test_an_input_the_library_refuses_is_one_line_naming_the_option(tmp_path, monkeypatch, capsys):
