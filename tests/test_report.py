@@ -204,6 +204,7 @@ def test_metadata_records_version_seed_parameters_and_stage_times(report):
     meta = json.loads(result.metadata.read_text())
     assert meta["versions"]["gbs-theory"]
     assert meta["parameters"]["seed"] == 3 and meta["parameters"]["n_trials"] == 20
+    assert meta["code"] == code_hash() and f"from code `{code_hash()[:16]}`" in result.markdown.read_text()
     assert [s["stage"] for s in meta["stages"]] == ["problem", "structure", "bounds", "verdicts", "runs", "figures",
                                                     "pages"]
     assert all(s["seconds"] >= 0 for s in meta["stages"])

@@ -1,9 +1,12 @@
 """``gbs-theory report``: what the theory promises for a domain, what the learners do, and where they part.
 
 :func:`build_report` runs the stages below, each a call into the library whose result is
-cached on disk by its parameters (:mod:`gbs_theory.report.cache`), and writes a folder:
+cached on disk by its parameters and the code's hash (:mod:`gbs_theory.report.cache`), and
+writes a folder:
 ``report.html`` (self-contained), ``report.md``, ``figures/*.png|svg``, ``data/*.csv|json``
-(the numbers behind every figure) and ``metadata.json``.
+(the numbers behind every figure), ``data/verdicts/<id>.json`` (each verdict's evidence and
+witnesses) and ``metadata.json``. The problem is a domain name or a
+:class:`~gbs_theory.problem.Problem` built in Python.
 
 Stages: the problem (MDP, rewards, hypothesis space); its structure (neighbour graph,
 neighborliness, coherence ``c*``); the bounds (``epsilon``, ``lambda``, Theorem 2,

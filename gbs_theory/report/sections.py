@@ -315,4 +315,6 @@ def metadata_section(metadata):
                            "the pages (metadata.json has every stage); 'read back' comes from the cache.")
     env = Table(("software", "version"), sorted(metadata["versions"].items()))
     return Section("metadata", "Run metadata", (
-        Paragraph(f"Generated {metadata['created']} by `{metadata['command']}`."), params, stages, env))
+        Paragraph(f"Generated {metadata['created']} by `{metadata['command']}`, from code `{metadata['code'][:16]}` "
+                  "(the hash of the gbs_theory and proofs_check sources that keys every cached result)."),
+        params, stages, env))
