@@ -3,13 +3,13 @@
 A report is a list of :class:`Section`; each section holds blocks (paragraphs, tables,
 figures). :mod:`gbs_theory.report.render` turns the same document
 into a self-contained HTML page and a Markdown page, so the two always say the same.
-A section whose library module is not there yet is built by :func:`unavailable` and says
-so, instead of showing made-up numbers.
 """
 
+import math
+import numbers
 from dataclasses import dataclass, field
 
-__all__ = ["Paragraph", "Table", "Figure", "Section", "unavailable", "fmt"]
+__all__ = ["Paragraph", "Table", "Figure", "Section", "fmt"]
 
 
 @dataclass(frozen=True)
@@ -77,7 +77,8 @@ class Section:
     blocks : tuple
         Paragraphs, tables and figures, in order.
     available : bool
-        False when the library module this section formats does not exist yet.
+        False when the section's computation was skipped on request (e.g. a verdict budget
+        of 0); its text then says so.
     """
 
     key: str
@@ -86,28 +87,43 @@ class Section:
     available: bool = True
 
 
-def unavailable(key, title, module, reason=None):
-    """A section that states that the library part it needs is not available yet."""
-    why = reason or f"`{module}` is not available in this version of gbs-theory"
-    return Section(key, title, (Paragraph(f"Not available yet: {why}, so this section is left empty rather "
-                                          "than filled with numbers that the library did not compute."),),
-                   available=False)
+def fmt(value, digits=4, *, zero=0.0):
+    """A number as a reader should see it: to the digits that mean something, and no more.
 
+    Parameters
+    ----------
+    value : object
+        A bool (``yes``/``no``), an integer (exactly), a real number, or anything else
+        (``str(value)``).
+    digits : int, default 4
+        Significant digits of a real number; float noise beyond them is dropped, so
+        ``0.09999999999999998`` prints as ``0.1`` and ``30.000000001`` as ``30``.
+    zero : float, default 0
+        Resolution of the value: ``|value| <= zero`` prints as ``0`` (e.g. a coherence
+        ``c* = -3.98e-11`` certified within a gap of ``4.3e-9``). ``-0`` always prints as ``0``.
 
-def fmt(value, digits=4):
-    """Format a number for a table: integers exactly, floats with ``digits`` significant digits."""
+    Returns
+    -------
+    str
+    """
     if isinstance(value, bool):
         return "yes" if value else "no"
-    if isinstance(value, int):
-        return str(value)
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
     try:
         x = float(value)
     except (TypeError, ValueError):
         return str(value)
-    if x != x:
+    if math.isnan(x):
         return "nan"
-    if x in (float("inf"), float("-inf")):
+    if math.isinf(x):
         return "inf" if x > 0 else "-inf"
-    if x == int(x) and abs(x) < 1e15:
-        return str(int(x))
-    return f"{x:.{digits}g}"
+    if abs(x) <= zero or x == 0:
+        return "0"
+    text = f"{x:.{digits}g}"
+    rounded = float(text)
+    if rounded == 0:
+        return "0"
+    if rounded == int(rounded) and abs(rounded) < 10 ** digits:
+        return str(int(rounded))
+    return text
