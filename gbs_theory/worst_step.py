@@ -591,9 +591,12 @@ def _solve_milp(prog, objective, margin, time_limit, cuts=(), slack=False):
     options = {"mip_rel_gap": 1e-9}
     if time_limit is not None:
         options["time_limit"] = time_limit
-    return milp(c, integrality=np.r_[np.zeros(n + off), np.ones(nb)],
-                bounds=Bounds(np.r_[lo, np.zeros(nb)], np.r_[hi, np.ones(nb)]),
-                constraints=LinearConstraint(A, lb, ub), options=options)
+    args = dict(integrality=np.r_[np.zeros(n + off), np.ones(nb)],
+                bounds=Bounds(np.r_[lo, np.zeros(nb)], np.r_[hi, np.ones(nb)]), constraints=LinearConstraint(A, lb, ub))
+    res = milp(c, options=options, **args)
+    if res.status == 4:  # HiGHS's presolve sometimes ends in "Solve error" on tiny degenerate problems
+        res = milp(c, options={**options, "presolve": False}, **args)
+    return res
 
 
 def _active(prog, z):
@@ -805,8 +808,8 @@ def worst_step(hs, noise, true_hypothesis, strategy, *, margin=1e-6, gap_tol=1e-
         res = _solve_milp(b["prog"], b["branch"].objective, margin_, time_limit, b["cuts"])
         n_milps += 1
         statuses.add(res.message)
-        if res.status == 2:
-            return None
+        if res.status == 2 or (margin_ > 0 and res.status == 4):
+            return None  # an inner problem HiGHS cannot solve gives no witness; the bound does not need it
         bound = res.mip_dual_bound if res.mip_dual_bound is not None else (res.fun if res.status == 0 else None)
         if res.status not in (0, 1) or bound is None or res.x is None:
             raise SolverError(f"worst_step: HiGHS failed on branch {b['branch'].query}: {res.message}")
@@ -852,6 +855,7 @@ def worst_step(hs, noise, true_hypothesis, strategy, *, margin=1e-6, gap_tol=1e-
             res = _solve_milp(top["prog"], top["branch"].objective, 0.0, time_limit, slack=True)
             n_milps += 1
             statuses.add(res.message)
+            # an unsolved slack problem (HiGHS status 4) proves nothing: the branch is kept
             top["slack"] = -res.fun if res.status == 0 else (None if res.status == 2 else np.inf)
             if top["slack"] is None or top["slack"] <= _SPURIOUS:
                 open_.remove(top)  # no admissible belief in the whole branch

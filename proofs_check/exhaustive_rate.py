@@ -1,0 +1,271 @@
+"""Theorem 2's per-step rate over every belief of every tiny space: the exact worst step against lambda.
+
+Theorem 2's proof claims that Algorithm 1 makes ``E[C_{t+1} | F_t] <= (1 - lambda) C_t`` at
+every belief, with ``lambda = eps min((1 - c*)/2, 1/4)`` (docs/theory/statements.md); claim 6
+(docs/theory/claims.md) says the step needs the pair test ``W > c*`` instead of the printed
+``W > c_t``. :func:`gbs_theory.worst_step.worst_step` computes the exact worst one-step rate
+over *every* belief (a MILP over the query regions, with an exactly re-verified witness),
+so comparing it with lambda settles the per-step inequality on a space completely.
+
+This check does so for every space in a finite class, each counted once up to relabelling:
+
+* Assumption 1, ``m = 2`` actions on ``N <= 4`` cells, or ``m = 3`` on ``N <= 3``;
+* distinct cells (the coarsest partition), at least two hypotheses;
+* 1-neighborly (Definition 2) with ``c* < 1``.
+
+A hypothesis is a map from cells to actions. Relabelling means permuting the cells and
+permuting the action names (the same permutation in every cell, which keeps c*, the
+neighbour graph and every rule unchanged). A hypothesis with one action everywhere makes
+``c* = 1`` (claim 9), so only the others are drawn; a spanning tree of the 1-neighbour graph
+has ``N - 1`` edges, each flipped by at most one hypothesis, and each non-constant
+hypothesis flips on some edge, so ``|H| <= N - 1`` (claim 9). Sets of up to ``N``
+hypotheses are enumerated, so that the bound is checked rather than assumed.
+
+Every space is taken with every true hypothesis and every noise level of :data:`NOISE_GRID`
+(per-action model, update (6), ``beta* < betahat < 1/m`` so that ``eps > 0``). Under
+Assumption 1 and update (6) the ratio is ``1 - eps D_i(p)`` for every rule, so
+``rate / lambda`` does not depend on the noise; the grid confirms it (``noise_spread``).
+
+For the repaired test the statement verified is ``lower >= lambda`` (the MILP's bound
+over every belief); an exact witness with ``rate < lambda`` is a counterexample. For the
+printed test the distribution of ``rate / lambda`` shows how far claim 6's failure goes.
+"""
+
+import time
+from fractions import Fraction
+from itertools import combinations, permutations, product
+
+from gbs_theory._rng import as_generator
+from gbs_theory.errors import SolverError
+from gbs_theory.hypotheses import HypothesisSpace
+from gbs_theory.noise import NoiseModel
+from gbs_theory.strategies.gbs import GBS
+from gbs_theory.worst_step import worst_step
+
+from .exact import Instance, coherence_exact, neighborliness, one_step_ratio, query_options
+from .result import CheckResult, verdict_of
+from .witness import evaluator, make_witness
+
+__all__ = ["check", "run", "enumerate_spaces", "instances", "NOISE_GRID", "SIZES", "RULES", "STATEMENT", "REPAIRED",
+           "BINS"]
+
+STATEMENT = ("Theorem 2's per-step rate: Algorithm 1 (pair test W > c_t as printed) has E[C_{t+1} | F_t] <= "
+             "(1 - lambda) C_t at every belief, lambda = eps min((1 - c*)/2, 1/4), on every 1-neighborly space with "
+             "c* < 1 under Assumption 1.")
+REPAIRED = "The same with the pair test W > c* (claim 6), verified over every belief of every space in the class."
+SIZES = ((2, 2), (2, 3), (2, 4), (3, 2), (3, 3))  # (m, N); N = 2 has no space with K >= 2 (|H| <= N - 1)
+NOISE_GRID = {2: ((Fraction(0), Fraction(1, 10)), (Fraction(0), Fraction(1, 4)), (Fraction(1, 10), Fraction(1, 5)),
+                  (Fraction(1, 10), Fraction(2, 5)), (Fraction(1, 5), Fraction(3, 10))),
+              3: ((Fraction(0), Fraction(1, 10)), (Fraction(0), Fraction(1, 4)), (Fraction(1, 10), Fraction(1, 5)),
+                  (Fraction(1, 10), Fraction(3, 10)), (Fraction(1, 5), Fraction(3, 10)))}
+RULES = {"alg1_printed": "c_t", "alg1_repaired": "c_star"}
+BINS = (0.0, 0.25, 0.5, 0.75, 1.0)  # rate / lambda histogram edges: < 0, [0, .25), ..., [.75, 1), >= 1
+
+
+def _signs(hyps, m):
+    """``signs[k][i][a]`` of hypotheses given as tuples of actions per cell."""
+    return tuple(tuple(tuple(1 if a == b else -1 for b in range(m)) for a in h) for h in hyps)
+
+
+def _canonical(hyps, N, m):
+    """The smallest sorted hypothesis set over every cell and action permutation."""
+    return min(tuple(sorted(tuple(sigma[h[c]] for c in cells) for h in hyps))
+               for cells in permutations(range(N)) for sigma in permutations(range(m)))
+
+
+def enumerate_spaces(n_actions, n_cells):
+    """Every space of the class on exactly ``n_cells`` distinct cells, once up to relabelling.
+
+    Parameters
+    ----------
+    n_actions, n_cells : int
+        ``m`` and ``N``.
+
+    Returns
+    -------
+    spaces : list of tuple
+        Sign tables ``signs[k][i][a]`` (nested tuples, shape (K, N, m)) with their exact c*:
+        ``[(signs, c_star), ...]`` in a fixed order.
+    counts : dict
+        ``examined`` (sets of non-constant hypotheses), ``distinct_cells``, ``neighborly``
+        (also 1-neighborly), ``classes`` (up to relabelling), ``c_star_below_1`` and
+        ``largest_K`` (the largest such K, at most N - 1 by claim 9).
+    """
+    m, N = n_actions, n_cells
+    hyps = [h for h in product(range(m), repeat=N) if len(set(h)) > 1]
+    counts = {"examined": 0, "distinct_cells": 0, "neighborly": 0, "classes": 0, "c_star_below_1": 0, "largest_K": 0}
+    seen, out = set(), []
+    for K in range(2, N + 1):
+        for subset in combinations(hyps, K):
+            counts["examined"] += 1
+            if len({tuple(h[c] for h in subset) for c in range(N)}) < N:
+                continue
+            counts["distinct_cells"] += 1
+            signs = _signs(subset, m)
+            if neighborliness(signs) != 1:
+                continue
+            counts["neighborly"] += 1
+            key = _canonical(subset, N, m)
+            if key in seen:
+                continue
+            seen.add(key)
+            signs = _signs(key, m)
+            lo, hi = coherence_exact(signs)[1]
+            if hi < 1 and lo == hi:
+                out.append((signs, hi))
+                counts["largest_K"] = max(counts["largest_K"], K)
+    counts["classes"] = len(seen)
+    counts["c_star_below_1"] = len(out)
+    return out, counts
+
+
+def instances(sizes=SIZES):
+    """Every (space, c*, true hypothesis, beta*, betahat) of the class, in a fixed order, with the counts per size."""
+    out, counts = [], {}
+    for m, N in sizes:
+        spaces, c = enumerate_spaces(m, N)
+        counts[f"m = {m}, N = {N}"] = c
+        out += [(signs, c_star, true, bs, bh) for signs, c_star in spaces for true in range(len(signs))
+                for bs, bh in NOISE_GRID[m]]
+    return out, counts
+
+
+def _lambda(m, bs, bh, c_star):
+    """Theorem 2's ``lambda = eps min((1 - c*)/2, 1/4)`` with eq. (9) under update (6)."""
+    gh = 1 - (m - 1) * bh
+    eps = (gh - bh) * (bh - bs) / (gh * bh)
+    return eps * min((1 - c_star) / 2, Fraction(1, 4))
+
+
+def _solve(signs, c_star, true, bs, bh, threshold):
+    m = len(signs[0][0])
+    hs = HypothesisSpace.from_signs([[list(r) for r in h] for h in signs])
+    noise = NoiseModel.per_action(beta_star=float(bs), n_actions=m, beta_hat=float(bh))
+    return worst_step(hs, noise, true, GBS(version=1, threshold=threshold, c_star=float(c_star)))
+
+
+def _instance_data(signs, c_star, true, bs, bh, rule, belief):
+    m = len(signs[0][0])
+    return {"signs": [[list(r) for r in h] for h in signs], "c_star": str(c_star), "true": true,
+            "beta_star": str(bs), "beta_hat": str(bh), "n_actions": m, "rule": rule,
+            "belief": [str(v) for v in belief]}
+
+
+@evaluator("worst_step_rate")
+def _evaluate(data):
+    """``1 - max_q E[C_1 | F_0] / C_0`` over the rule's admissible queries at the belief, against lambda."""
+    signs = tuple(tuple(tuple(int(v) for v in r) for r in h) for h in data["signs"])
+    m, bs, bh = int(data["n_actions"]), Fraction(data["beta_star"]), Fraction(data["beta_hat"])
+    c_star = Fraction(data["c_star"])
+    p = tuple(Fraction(v) for v in data["belief"])
+    inst = Instance(signs=signs, prior=p, true=int(data["true"]), gamma_star=1 - (m - 1) * bs, beta_star=bs,
+                    gamma_hat=1 - (m - 1) * bh, beta_hat=bh)
+    worst = max(one_step_ratio(inst, p, o) for o in query_options(inst, p, data["rule"], c_star=c_star))
+    return 1 - worst, _lambda(m, bs, bh, c_star), ">="
+
+
+def _bin(ratio):
+    edges = ("< 0",) + tuple(f"[{a}, {b})" for a, b in zip(BINS, BINS[1:])) + (">= 1",)
+    return edges[sum(ratio >= e for e in BINS)]
+
+
+def run(items=None, *, limit=None):
+    """Solve ``items`` (default: every instance of the class) for both pair tests.
+
+    Parameters
+    ----------
+    items : list, optional
+        From :func:`instances`.
+    limit : int, optional
+        Solve at most this many instances (each for both tests).
+
+    Returns
+    -------
+    dict
+        ``instances`` (total), ``solved``, ``complete``; per rule: ``min_ratio`` (of the
+        exact witness rate to lambda), ``min_lower_ratio`` (of the MILP bound), ``verified``
+        (``lower >= lambda``), ``below`` (exact witnesses with ``rate < lambda``),
+        ``undecided`` (including ``errors``, solves that raised SolverError), ``histogram`` of ``rate / lambda``, ``worst`` (the instance of the
+        smallest ratio with its witness belief); ``noise_spread`` (largest spread of
+        ``rate / lambda`` over the noise grid for one space and true hypothesis); ``seconds``.
+    """
+    if items is None:
+        items = instances()[0]
+    todo = items if limit is None else items[:limit]
+    start = time.perf_counter()
+    per = {rule: {"min_ratio": None, "min_lower_ratio": None, "verified": 0, "below": 0, "undecided": 0,
+                  "histogram": {}, "worst": None, "max_gap": 0.0, "errors": 0} for rule in RULES}
+    ratios = {}
+    for signs, c_star, true, bs, bh in todo:
+        lam = _lambda(len(signs[0][0]), bs, bh, c_star)
+        for rule, threshold in RULES.items():
+            r = per[rule]
+            try:
+                res = _solve(signs, c_star, true, bs, bh, threshold)
+            except SolverError:
+                r["errors"] += 1
+                r["undecided"] += 1
+                continue
+            ratio, lower_ratio = res.rate / lam, res.lower / float(lam)
+            ratios.setdefault((rule, signs, true), []).append(float(ratio))
+            r["histogram"][_bin(float(ratio))] = r["histogram"].get(_bin(float(ratio)), 0) + 1
+            r["max_gap"] = max(r["max_gap"], res.gap)
+            r["verified" if res.lower >= float(lam) - 1e-12 else ("below" if res.rate < lam else "undecided")] += 1
+            r["min_lower_ratio"] = lower_ratio if r["min_lower_ratio"] is None else min(r["min_lower_ratio"],
+                                                                                         lower_ratio)
+            if r["min_ratio"] is None or ratio < r["min_ratio"]:
+                r["min_ratio"] = ratio
+                r["worst"] = {**_instance_data(signs, c_star, true, bs, bh, rule, res.belief),
+                              "rate": str(res.rate), "lambda": str(lam), "query": res.query, "lower": res.lower}
+    for r in per.values():
+        r["min_ratio"] = None if r["min_ratio"] is None else float(r["min_ratio"])
+    spread = max((max(v) - min(v) for v in ratios.values()), default=0.0)
+    return {"instances": len(items), "solved": len(todo), "complete": len(todo) == len(items), **per,
+            "noise_spread": spread, "seconds": time.perf_counter() - start}
+
+
+def _margin(ratio):
+    """``rate / lambda - 1`` (negative: the per-step rate fails)."""
+    return None if ratio is None else ratio - 1
+
+
+def check(rng=None, budget=None):
+    """Exhaustive check of Theorem 2's per-step rate on the class; ``budget`` is a number of instances.
+
+    When ``budget`` is smaller than the class, a random subset (drawn from ``rng``) of that
+    many instances is solved and the verdict cannot be ``holds``: the repair is then not
+    confirmed (``details["complete"]`` is False).
+    """
+    rng = as_generator(rng)
+    start = time.perf_counter()
+    items, counts = instances()
+    if budget is not None and int(budget) < len(items):
+        pick = sorted(rng.choice(len(items), size=max(int(budget), 0), replace=False).tolist())
+        items_run = [items[i] for i in pick]
+    else:
+        items_run = items
+    out = run(items_run)
+    complete = len(items_run) == len(items)
+    printed, repaired = out["alg1_printed"], out["alg1_repaired"]
+    printed_ok = printed["below"] == 0 and printed["undecided"] == 0
+    repaired_ok = repaired["below"] == 0 and repaired["undecided"] == 0
+    witnesses = tuple(make_witness("worst_step_rate", f"Algorithm 1 ({rule}): the exact worst one-step rate over "
+                                   f"every belief, at its witness belief, against Theorem 2's lambda",
+                                   {k: v for k, v in r["worst"].items() if k not in ("rate", "lambda", "query", "lower")})
+                      for rule, r in (("alg1_printed", printed), ("alg1_repaired", repaired)) if r["worst"] is not None)
+    n_spaces = sum(c["c_star_below_1"] for c in counts.values())
+    evidence = (f"{n_spaces} spaces (Assumption 1, 1-neighborly, c* < 1, up to relabelling; "
+                + "; ".join(f"{k}: {c['c_star_below_1']} (largest K = {c['largest_K']})" for k, c in counts.items())
+                + f"), {len(items)} instances with every true hypothesis and {len(NOISE_GRID[2])} noise levels, "
+                f"{len(items_run)} solved{'' if complete else ' (a random subset: the class is not settled)'}. "
+                f"Repaired test W > c*: lower >= lambda on {repaired['verified']}, exact rate < lambda on "
+                f"{repaired['below']}, undecided {repaired['undecided']}; smallest rate / lambda "
+                f"{repaired['min_ratio']}. Printed test W > c_t: rate / lambda histogram {printed['histogram']}, "
+                f"smallest {printed['min_ratio']}. rate / lambda varies by at most {out['noise_spread']:.3g} over "
+                f"the noise grid (it is noise-free under Assumption 1).")
+    return CheckResult(id="exhaustive_rate", title="Theorem 2's per-step rate, exhaustively", statement=STATEMENT,
+                       repaired=REPAIRED, verdict=verdict_of(printed_ok and complete, repaired_ok and complete),
+                       instances=len(items_run), worst_margin=_margin(printed["min_ratio"]),
+                       repaired_margin=_margin(repaired["min_ratio"]), evidence=evidence,
+                       witnesses=witnesses, details={"spaces": counts, "complete": complete, **out},
+                       seconds=time.perf_counter() - start)
