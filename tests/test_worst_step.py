@@ -1,0 +1,216 @@
+"""Tests of gbs_theory.worst_step: hand-checked rates, bad inputs, and a brute-force cross-check.
+
+The brute force evaluates the rule at a dense grid of beliefs with ``proofs_check.exact``
+(an independent implementation of W, A*, the rules' admissible queries and the
+expected next odds), so ``lower`` must not exceed any sampled rate and the witness must
+attain ``rate`` exactly.
+"""
+
+from fractions import Fraction
+from itertools import product
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from gbs_theory import GBS, IQBC, HypothesisSpace, InvalidInputError, NoiseModel, RandomQueries
+from gbs_theory.bounds import epsilon, rate_lambda
+from gbs_theory.domains import chain_world
+from gbs_theory.worst_step import WorstStep, rate_at, rule_of, worst_step
+from proofs_check.exact import Instance, coherence_exact, one_step_ratio, query_options
+
+TWO = HypothesisSpace.from_signs([[[1, -1], [1, -1]], [[1, -1], [-1, 1]]])
+NOISE = NoiseModel.per_action(beta_star=0.1, n_actions=2, beta_hat=0.2)
+EPS = Fraction(3, 8)  # (0.8 - 0.2)(0.2 - 0.1) / (0.8 * 0.2), eq. (9)
+
+
+def _exact_rate(signs, true, p, rule, c_star, bs, bh, m):
+    """``1 - max_q E[C'] / C`` at ``p`` by proofs_check.exact (adversarial over admissible queries)."""
+    inst = Instance(signs=signs, prior=p, true=true, gamma_star=1 - (m - 1) * bs, beta_star=bs,
+                    gamma_hat=1 - (m - 1) * bh, beta_hat=bh)
+    return 1 - max(one_step_ratio(inst, p, o) for o in query_options(inst, p, rule, c_star=c_star))
+
+
+def test_two_hypotheses_algorithm2_exact():
+    # cell 0 has W = 1 and is in argmin W only at p(h*) in {0, 1}; cell 1 gives 1 - eps everywhere
+    res = worst_step(TWO, NOISE, 0, GBS(version=2))
+    assert isinstance(res, WorstStep)
+    assert res.rate == EPS and res.query == 1 and res.gap == 0.0
+    assert 0 < res.belief[0] < 1 and sum(res.belief) == 1
+    assert res.limit_belief is None
+
+
+@pytest.mark.parametrize("threshold", ["c_t", "c_star"])
+def test_two_hypotheses_algorithm1_never_pairs(threshold):
+    # W(1) = c_t, and c* = 1 (h_0 has action 0 everywhere): no pair ever qualifies
+    res = worst_step(TWO, NOISE, 1, GBS(version=1, threshold=threshold))
+    assert res.rate == EPS and res.query == 1
+
+
+def test_chain_repaired_rate_is_lambda():
+    # With c* = -1 every cell passes W > c*, so some pair (i, i + 1) where A* switches always
+    # qualifies; if b* <= i, A*(i) = right gives D_i >= 1/2, so (D_i + D_{i+1}) / 2 >= 1/4 with
+    # equality in the limit D_i = 1/2, D_{i+1} = 0: rate = eps / 4 = lambda, a limit.
+    pr = chain_world(6, true_boundary=3, beta_star=0.1, beta_hat=0.2)
+    res = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=1, threshold="c_star"))
+    assert res.limit_rate == EPS / 4
+    assert abs(res.lower - float(EPS / 4)) < 1e-9
+    assert EPS / 4 <= res.rate <= EPS / 4 + Fraction(1, 10**5)
+    assert isinstance(res.query, tuple) and len(res.query) == 2
+
+
+def test_chain_algorithm2_rate_zero_at_the_limit():
+    pr = chain_world(6, true_boundary=2, beta_star=0.1, beta_hat=0.2)
+    res = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=2))
+    assert abs(res.lower) < 1e-9 and 0 <= res.rate < Fraction(1, 10**5)
+    assert res.limit_rate == 0 and res.limit_belief[pr.true_hypothesis] == 0
+
+
+def test_iqbc_literal_queries_a_fixed_cell():
+    # cell i has 4 - i hypotheses for "right" and i for "left": only the middle cell 2 has the
+    # largest unweighted vote entropy; b = 2 agrees with h* (b* = 1) there and leaves the odds
+    # unchanged: rate 0, attained at every tau
+    pr = chain_world(5, true_boundary=1, beta_star=0.1, beta_hat=0.2)
+    name, _, cells = rule_of(pr.hypotheses, IQBC(committee="literal"))
+    assert name == "iqbc_literal" and cells == (2,)
+    res = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, IQBC(committee="literal"))
+    assert res.rate == 0 and res.gap == 0.0 and res.query in cells
+
+
+def test_iqbc_posterior_two_actions_is_algorithm2():
+    pr = chain_world(5, true_boundary=2, beta_star=0.1, beta_hat=0.2)
+    a = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, IQBC())
+    b = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=2))
+    assert a.rule == b.rule == "alg2" and a.rate == b.rate and a.belief == b.belief
+
+
+def test_rate_at_hand_value():
+    # chain of 4, b* = 2: at p = (1/4, 1/2, 1/4) cell 1 has W = 1/2 = W(2), the adversary picks
+    # either; both carry half the non-true mass disagreeing: rate = eps / 2
+    pr = chain_world(4, true_boundary=2, beta_star=0.1, beta_hat=0.2)
+    assert rate_at(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=2), [0.25, 0.5, 0.25]) == (EPS / 2, 1)
+
+
+def test_deterministic():
+    pr = chain_world(5, true_boundary=2, beta_star=0.1, beta_hat=0.2)
+    a, b = (worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=1, threshold="c_star"))
+            for _ in range(2))
+    assert (a.rate, a.belief, a.query, a.lower) == (b.rate, b.belief, b.query, b.lower)
+
+
+BAD = [
+    ("hs", dict(hs="space"), "'hs' parameter of worst_step must be a HypothesisSpace"),
+    ("one-hypothesis", dict(hs=HypothesisSpace.from_signs([[[1, -1]]])), "at least two hypotheses"),
+    ("noise-type", dict(noise=0.1), "'noise' parameter of worst_step must be a NoiseModel"),
+    ("noise-actions", dict(noise=NoiseModel.per_action(0.1, n_actions=3)), "n_actions = 2"),
+    ("true-range", dict(true_hypothesis=2), "'true_hypothesis' parameter of worst_step"),
+    ("version-3", dict(strategy=GBS(version=3)), "Algorithm 3 stops"),
+    ("iqbc-sampled", dict(strategy=IQBC(committee="sampled")), "not piecewise linear"),
+    ("not-a-rule", dict(strategy=RandomQueries()), "be a GBS or IQBC instance"),
+    ("margin-zero", dict(margin=0.0), "'margin' parameter of worst_step"),
+    ("margin-large", dict(margin=0.5), "'margin' parameter of worst_step"),
+    ("max-cuts", dict(max_cuts=-1), "'max_cuts' parameter of worst_step"),
+    ("impossible-answer", dict(noise=NoiseModel.per_action(0.1, n_actions=2, beta_hat=0.0)),
+     "likelihood gammahat or betahat > 0"),
+]
+
+
+@pytest.mark.parametrize("kwargs, message", [b[1:] for b in BAD], ids=[b[0] for b in BAD])
+def test_bad_inputs(kwargs, message):
+    args = {**dict(hs=TWO, noise=NOISE, true_hypothesis=0, strategy=GBS(version=2)), **kwargs}
+    with pytest.raises(InvalidInputError, match=message):
+        worst_step(**args)
+
+
+def test_iqbc_posterior_three_actions_rejected():
+    hs = HypothesisSpace.from_signs([[[1, -1, -1], [1, -1, -1]], [[1, -1, -1], [-1, 1, -1]]])
+    with pytest.raises(InvalidInputError, match="vote entropy is not piecewise linear"):
+        worst_step(hs, NoiseModel.per_action(0.1, n_actions=3, beta_hat=0.2), 0, IQBC())
+
+
+@pytest.mark.parametrize("belief, message", [([1.0, 0.0], "strictly between 0 and 1"), ([0.5], "2 non-negative"),
+                                             ([-1, 2], "2 non-negative")])
+def test_rate_at_bad_belief(belief, message):
+    with pytest.raises(InvalidInputError, match=message):
+        rate_at(TWO, NOISE, 0, GBS(version=2), belief)
+
+
+# ---------------------------------------------------------------------------------------
+# Brute force on random tiny spaces
+
+RULES = {"alg2": GBS(version=2), "alg1_printed": GBS(version=1), "alg1_repaired": None}
+
+
+@st.composite
+def tiny_problems(draw):
+    """A canonical Assumption-1 sign table (K, N in 2..3, m in 2..3), a true index, noise and a rule."""
+    m = draw(st.integers(2, 3))
+    N = draw(st.integers(2, 3))
+    K = draw(st.integers(2, 3))
+    actions = draw(st.lists(st.lists(st.integers(0, m - 1), min_size=N, max_size=N), min_size=K, max_size=K,
+                            unique_by=tuple))
+    signs = np.array([[[1 if a == b else -1 for b in range(m)] for a in h] for h in actions], dtype=np.int8)
+    hs = HypothesisSpace.from_signs(signs)
+    bs, bh = draw(st.sampled_from([(Fraction(0), Fraction(1, 10)), (Fraction(1, 10), Fraction(1, 5)),
+                                   (Fraction(1, 20), Fraction(1, 4))]))
+    return hs, draw(st.integers(0, hs.n_hypotheses - 1)), bs, bh, draw(st.sampled_from(sorted(RULES)))
+
+
+def _grid(K, true, D=10):
+    """Every belief with entries in multiples of 1/D and 0 < p(h*) < 1."""
+    for w in product(range(D + 1), repeat=K - 1):
+        rest = D - sum(w)
+        if rest < 0:
+            continue
+        p = list(w[:true]) + [rest] + list(w[true:])
+        if 0 < p[true] < D:
+            yield tuple(Fraction(v, D) for v in p)
+
+
+@settings(max_examples=25)
+@given(tiny_problems())
+def test_brute_force_against_dense_beliefs(problem):
+    hs, true, bs, bh, rule = problem
+    m = hs.n_actions
+    signs = tuple(tuple(tuple(int(v) for v in r) for r in h) for h in hs.signs)
+    c_star = coherence_exact(signs)[1][1]
+    strategy = RULES[rule] or GBS(version=1, threshold="c_star", c_star=float(c_star))
+    noise = NoiseModel.per_action(float(bs), n_actions=m, beta_hat=float(bh))
+    res = worst_step(hs, noise, true, strategy)
+    sampled = min(_exact_rate(signs, true, p, rule, c_star, bs, bh, m) for p in _grid(hs.n_hypotheses, true))
+    assert res.lower <= float(sampled) + 1e-9
+    assert res.rate == _exact_rate(signs, true, res.belief, rule, c_star, bs, bh, m)
+    assert res.rate >= res.lower - 1e-7 and 0 < res.belief[true] < 1
+
+
+@settings(max_examples=25)
+@given(tiny_problems(), st.data())
+def test_rate_at_matches_proofs_check(problem, data):
+    hs, true, bs, bh, rule = problem
+    signs = tuple(tuple(tuple(int(v) for v in r) for r in h) for h in hs.signs)
+    c_star = coherence_exact(signs)[1][1]
+    strategy = RULES[rule] or GBS(version=1, threshold="c_star", c_star=float(c_star))
+    noise = NoiseModel.per_action(float(bs), n_actions=hs.n_actions, beta_hat=float(bh))
+    p = data.draw(st.sampled_from(list(_grid(hs.n_hypotheses, true, D=6))))
+    assert rate_at(hs, noise, true, strategy, p)[0] == _exact_rate(signs, true, p, rule, c_star, bs, bh,
+                                                                   hs.n_actions)
+
+
+# ---------------------------------------------------------------------------------------
+# The 32-state chain
+
+
+def test_chain32_algorithm2_rate_zero():
+    pr = chain_world(32, rng=0, beta_star=0.1, beta_hat=0.2)
+    res = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=2))
+    assert abs(res.lower) < 1e-9 and 0 <= res.rate < Fraction(1, 10**5)
+
+
+@pytest.mark.slow
+def test_chain32_repaired_meets_theorem2_lambda():
+    # No counterexample to the repaired step of Theorem 2: the bound over every belief is lambda
+    pr = chain_world(32, rng=0, beta_star=0.1, beta_hat=0.2)
+    res = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=1, threshold="c_star"))
+    lam = rate_lambda(epsilon(pr.noise), -1.0)
+    assert res.lower >= lam - 1e-9
+    assert res.limit_rate == EPS / 4 and abs(lam - float(EPS / 4)) < 1e-12
