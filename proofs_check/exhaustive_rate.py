@@ -267,5 +267,5 @@ def check(rng=None, budget=None):
                        repaired=REPAIRED, verdict=verdict_of(printed_ok and complete, repaired_ok and complete),
                        instances=len(items_run), worst_margin=_margin(printed["min_ratio"]),
                        repaired_margin=_margin(repaired["min_ratio"]), evidence=evidence,
-                       witnesses=witnesses, details={"spaces": counts, "complete": complete, **out},
+                       witnesses=witnesses, details={**out, "spaces": counts, "complete": complete, "instances": len(items)},
                        seconds=time.perf_counter() - start)

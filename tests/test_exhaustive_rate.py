@@ -1,0 +1,78 @@
+"""Tests of proofs_check.exhaustive_rate: the enumeration, the witness evaluator, budgets and the verdict."""
+
+from fractions import Fraction
+from itertools import combinations, product
+
+import pytest
+
+from proofs_check import exhaustive_rate as ex
+from proofs_check.exact import coherence_exact, neighborliness
+from proofs_check.result import HOLDS, REPAIRED
+from proofs_check.witness import make_witness
+
+
+@pytest.mark.parametrize("m, N", [(2, 3), (2, 4), (3, 3)])
+def test_every_labelled_space_has_exactly_one_class(m, N):
+    spaces, counts = ex.enumerate_spaces(m, N)
+    keys = {tuple(sorted(tuple(r.index(1) for r in h) for h in signs)) for signs, _ in spaces}
+    assert len(keys) == len(spaces) == counts["classes"] == counts["c_star_below_1"]
+    # brute force over labelled sets (constant hypotheses included): each qualifying one is
+    # a relabelling of exactly one class
+    hyps = list(product(range(m), repeat=N))
+    found = 0
+    for K in range(2, N + 1):
+        for subset in combinations(hyps, K):
+            if len({tuple(h[c] for h in subset) for c in range(N)}) < N:
+                continue
+            signs = ex._signs(subset, m)
+            if neighborliness(signs) != 1 or coherence_exact(signs)[1][1] >= 1:
+                continue
+            found += 1
+            assert ex._canonical(subset, N, m) in keys
+    assert found >= len(spaces) and counts["largest_K"] <= N - 1
+
+
+def test_counts_of_the_class():
+    spaces = {(m, N): ex.enumerate_spaces(m, N)[0] for m, N in ex.SIZES}
+    assert {k: len(v) for k, v in spaces.items()} == {(2, 2): 0, (2, 3): 2, (2, 4): 6, (3, 2): 0, (3, 3): 5}
+    for (m, N), found in spaces.items():
+        for signs, c_star in found:
+            assert neighborliness(signs) == 1 and c_star < 1 and len(signs) <= N - 1
+
+
+def test_lambda_hand_value():
+    # m = 2, beta* = 1/10, betahat = 1/5: eps = 3/8; c* = -1 gives min(1, 1/4) = 1/4
+    assert ex._lambda(2, Fraction(1, 10), Fraction(1, 5), Fraction(-1)) == Fraction(3, 32)
+    assert ex._lambda(2, Fraction(1, 10), Fraction(1, 5), Fraction(1, 2)) == Fraction(3, 8) / 4
+    assert ex._lambda(2, Fraction(1, 10), Fraction(1, 5), Fraction(3, 4)) == Fraction(3, 8) / 8
+
+
+def test_run_subset_and_witness_replays():
+    items, _ = ex.instances(((2, 3),))
+    out = ex.run(items, limit=4)
+    assert out["solved"] == 4 and out["instances"] == len(items) and not out["complete"]
+    rep = out["alg1_repaired"]
+    assert rep["below"] == 0 and rep["verified"] + rep["undecided"] == 4
+    data = {k: v for k, v in rep["worst"].items() if k not in ("rate", "lambda", "query", "lower")}
+    w = make_witness("worst_step_rate", "replay", data)
+    assert w.lhs == rep["worst"]["rate"] and w.rhs == rep["worst"]["lambda"] and w.holds
+
+
+def test_budget_too_small_is_not_holds():
+    res = ex.check(rng=0, budget=3)
+    assert res.verdict not in (HOLDS, REPAIRED)
+    assert res.details["complete"] is False and res.instances == 3
+    assert res.details["instances"] == 155
+
+
+@pytest.mark.slow
+def test_whole_class():
+    res = ex.check(rng=0)
+    d = res.details
+    assert d["complete"] and res.instances == d["instances"] == 155
+    rep, pr = d["alg1_repaired"], d["alg1_printed"]
+    assert rep["verified"] == 155 and rep["below"] == 0 and rep["min_lower_ratio"] >= 1 - 1e-9
+    assert pr["below"] > 0 and pr["min_ratio"] < 1e-4  # claim 6: the printed test has no positive rate
+    assert d["noise_spread"] == 0.0
+    assert res.verdict == REPAIRED
+    assert [w.holds for w in res.witnesses] == [False, True]
