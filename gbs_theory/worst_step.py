@@ -134,6 +134,7 @@ __all__ = ["WorstStep", "worst_step", "rate_at", "rule_of"]
 _DENOMINATOR = 10**6
 _TIGHT = 1e-8  # a constraint within this of its bound (in F units, |F| <= 1 + T) is tight at the LP vertex
 _SPURIOUS = 1e-9  # a piece whose strict rows cannot all exceed this is taken to have no admissible belief
+_REPAIRS = 8  # violated rows forced into the exact vertex's basis before giving up
 _THIN = 1e-6  # a piece whose strict rows can exceed this gives its own witness (thinner: the inner problem's)
 
 
@@ -667,10 +668,28 @@ def _polish(prog, objective, z, margin, value_tol):
     if lp.status != 0:
         raise SolverError(f"worst_step: the LP of the optimal piece failed ({lp.message})")
     slack = G @ lp.x - h
+    forced = []
+    for _ in range(_REPAIRS):
+        xe = _exact_vertex(G, lin, slack, forced, n, prog.T)
+        violated = [i for i, (e, rhs) in enumerate(lin) if sum(a * b for a, b in zip(e, xe) if a) < rhs]
+        if not violated:
+            break
+        forced.append(min(violated, key=lambda i: slack[i]))  # it is tight at the true vertex
+    else:
+        raise SolverError("worst_step: the exact vertex of the optimal piece breaks one of its constraints")
+    value = sum(o * v for o, v in zip(objective, xe))
+    if abs(float(value) + lp.fun) > value_tol * max(1.0, abs(lp.fun)):
+        raise SolverError(f"worst_step: the exact value {float(value)!r} at the optimal vertex does not match the "
+                          f"LP's {-lp.fun!r}")
+    return xe, value
+
+
+def _exact_vertex(G, lin, slack, forced, n, T):
+    """Solve ``n`` independent tight rows exactly: ``sum y = 1``, the ``forced`` rows, then by increasing slack."""
     basis = [np.r_[np.ones(n - 1), 0.0]]
     chosen = [([Fraction(1)] * (n - 1) + [Fraction(0)], Fraction(1))]
-    for idx in np.argsort(slack):
-        if slack[idx] > _TIGHT * (1 + prog.T) or len(chosen) == n:
+    for idx in list(forced) + [i for i in np.argsort(slack) if i not in forced]:
+        if len(chosen) == n or (idx not in forced and slack[idx] > _TIGHT * (1 + T)):
             break
         if np.linalg.matrix_rank(np.array(basis + [G[idx]]), tol=1e-9) == len(basis) + 1:
             basis.append(G[idx])
@@ -678,14 +697,7 @@ def _polish(prog, objective, z, margin, value_tol):
     if len(chosen) < n:
         raise SolverError(f"worst_step: the optimal piece's LP solution is not a vertex ({len(chosen)} of {n} "
                           f"independent tight constraints)")
-    xe = _solve_exact([e for e, _ in chosen], [v for _, v in chosen])
-    if any(sum(a * b for a, b in zip(e, xe) if a) < rhs for e, rhs in lin):
-        raise SolverError("worst_step: the exact vertex of the optimal piece breaks one of its constraints")
-    value = sum(o * v for o, v in zip(objective, xe))
-    if abs(float(value) + lp.fun) > value_tol * max(1.0, abs(lp.fun)):
-        raise SolverError(f"worst_step: the exact value {float(value)!r} at the optimal vertex does not match the "
-                          f"LP's {-lp.fun!r}")
-    return xe, value
+    return _solve_exact([e for e, _ in chosen], [v for _, v in chosen])
 
 
 def _solve_exact(A, b):
