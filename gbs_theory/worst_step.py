@@ -96,13 +96,17 @@ its relaxation may then add points that are not limits of admissible beliefs. He
   stays the (valid, possibly loose) relaxed bound.
 
 The witness. The inner optimum is moved onto a vertex of its piece (an LP with the
-binaries fixed, then the tight constraints solved exactly in rational arithmetic), so
-that ties the rule breaks adversarially (``W(l) = W(j)``) hold exactly, closed constraints
-hold exactly and strict ones with slack ``margin``. The rule is then applied at that
-belief *exactly* (:func:`rate_at`, Fractions, every admissible query, adversarial ties)
-and ``rate = 1 - max_q E[C'] / C`` there, an exact upper bound on the infimum, attained.
-A witness that is not admissible, whose exact value does not match the MILP's, or that
-falls below ``lower``, raises :class:`~gbs_theory.errors.SolverError`. When the infimum is
+binaries fixed, then ``n`` independent tight constraints solved exactly in rational
+arithmetic, every constraint of the piece then checked exactly), so that ties the rule
+breaks adversarially (``W(l) = W(j)``) hold exactly, closed constraints hold exactly and
+strict ones with a positive slack (``margin / 2``, or half what the piece allows). The
+rule is then applied at that belief *exactly* (:func:`rate_at`, Fractions, every
+admissible query, adversarial ties) and ``rate = 1 - max_q E[C'] / C`` there, an exact
+upper bound on the infimum, attained. A witness that is not admissible, whose exact value
+does not match the LP's, or whose exact rate falls below ``lower`` (the MILP's value then
+does not match the witness within the gap), raises :class:`~gbs_theory.errors.SolverError`.
+So ``rate`` is exact and attained, while ``lower`` is as good as HiGHS's floating-point
+branch and bound. When the infimum is
 not attained (e.g. it is approached as ``p(h*) -> 0``), ``rate - lower`` is of the order of
 ``margin``, and the relaxed optimum, polished the same way, is reported as
 ``limit_belief`` with its exact value ``limit_rate`` (it may have ``p(h*) = 0``).
