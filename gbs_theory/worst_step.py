@@ -640,12 +640,15 @@ def _slack(prog, z):
 
 
 def _polish(prog, objective, z, margin, value_tol):
-    """The optimal vertex of a piece, exactly: ``(x as Fractions, exact objective)``, or None if it is empty.
+    """The optimal vertex of a piece, exactly: ``(x as Fractions, exact objective)``.
+
+    None when the piece is empty or no exact vertex meeting all its constraints is found
+    from the LP's floating-point solution.
 
     With the binaries ``z`` fixed, solves the LP (strict rows and ``tau`` with slack
     ``margin``) for a vertex, picks ``n`` linearly independent tight constraints, solves
     them in rational arithmetic and checks every constraint of the piece exactly and the
-    value against the LP's. Raises SolverError if any of this fails.
+    value against the LP's. Raises SolverError if the LP fails or the exact value does not match.
     """
     space = prog.space
     n = space.n
@@ -680,7 +683,7 @@ def _polish(prog, objective, z, margin, value_tol):
             break
         forced.append(min(violated, key=lambda i: slack[i]))  # it is tight at the true vertex
     else:
-        raise SolverError("worst_step: the exact vertex of the optimal piece breaks one of its constraints")
+        return None  # no exact vertex found from the float solution: this piece gives no witness
     value = sum(o * v for o, v in zip(objective, xe))
     if abs(float(value) + lp.fun) > value_tol * max(1.0, abs(lp.fun)):
         raise SolverError(f"worst_step: the exact value {float(value)!r} at the optimal vertex does not match the "
@@ -894,7 +897,7 @@ def worst_step(hs, noise, true_hypothesis, strategy, *, margin=1e-6, gap_tol=1e-
         else:
             top["bound"], top["z"] = out
     if best is None or lower is None:
-        raise SolverError("worst_step: no branch has an admissible belief, but every belief admits some query")
+        raise SolverError("worst_step: no witness belief could be verified in exact arithmetic")
     rate, option, p = best
     if float(rate) < lower - value_tol:
         raise SolverError(f"worst_step: the witness's exact rate {float(rate)!r} is below the MILP bound {lower!r}")
