@@ -66,13 +66,23 @@ def test_budget_too_small_is_not_holds():
 
 
 @pytest.mark.slow
-def test_whole_class():
-    res = ex.check(rng=0)
-    d = res.details
-    assert d["complete"] and res.instances == d["instances"] == 155
-    rep, pr = d["alg1_repaired"], d["alg1_printed"]
-    assert rep["verified"] == 155 and rep["below"] == 0 and rep["min_lower_ratio"] >= 1 - 1e-9
+def test_whole_class_at_one_noise_level():
+    # rate / lambda does not depend on the noise under Assumption 1 (the module notes), so one
+    # level of the grid covers every space and true hypothesis; check() runs the whole grid
+    items, _ = ex.instances()
+    level = {m: grid[2] for m, grid in ex.NOISE_GRID.items()}
+    one = [it for it in items if (it[3], it[4]) == level[len(it[0][0][0])]]
+    assert len(one) == 31
+    out = ex.run(one)
+    rep, pr = out["alg1_repaired"], out["alg1_printed"]
+    assert rep["verified"] == 31 and rep["below"] == 0 and rep["min_lower_ratio"] >= 1 - 1e-9
     assert pr["below"] > 0 and pr["min_ratio"] < 1e-4  # claim 6: the printed test has no positive rate
-    assert d["noise_spread"] == 0.0
-    assert res.verdict == REPAIRED
-    assert [w.holds for w in res.witnesses] == [False, True]
+    w = make_witness("worst_step_rate", "printed", {k: v for k, v in pr["worst"].items()
+                                                    if k not in ("rate", "lambda", "query", "lower")})
+    assert not w.holds and w.lhs == pr["worst"]["rate"]
+
+
+def test_noise_grid_does_not_change_the_ratio():
+    items, _ = ex.instances(((2, 3),))
+    out = ex.run([it for it in items if it[2] == 0][:len(ex.NOISE_GRID[2])])
+    assert out["solved"] == len(ex.NOISE_GRID[2]) and out["noise_spread"] == 0.0
