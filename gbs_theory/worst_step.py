@@ -133,7 +133,7 @@ from .noise import NoiseModel
 from .strategies.gbs import GBS, one_neighbour_pairs
 from .strategies.iqbc import IQBC
 
-__all__ = ["WorstStep", "worst_step", "rate_at", "rule_of"]
+__all__ = ["WorstStep", "rate_at", "rule_of", "worst_step"]
 
 _DENOMINATOR = 10**6
 _TIGHT = 1e-8  # a constraint within this of its bound (in F units, |F| <= 1 + T) is tight at the LP vertex
@@ -272,13 +272,13 @@ def _rho(hs, noise, true):
     for i in range(N):
         probs = [_rational(v) for v in noise.answer_probabilities(hs.signs[true, i] > 0, i if noise.n_cells else None)]
         _, _, gh, bh = (_rational(v) for v in noise.at(i if noise.n_cells else None))
-        lik = lambda k, a: gh if hs.signs[k, i, a] > 0 else bh  # noqa: E731
+        lik = [[gh if hs.signs[k, i, a] > 0 else bh for a in range(A)] for k in range(K)]  # update (6) / (10)
         for a in range(A):
-            if probs[a] != 0 and lik(true, a) == 0:
+            if probs[a] != 0 and lik[true][a] == 0:
                 fail("noise", "worst_step", "give h*'s likelihood gammahat or betahat > 0 to every answer the expert "
                      "can give (else one answer removes h*)", f"P*(a={a} | cell {i}) = {probs[a]} with likelihood 0")
         for k in range(K):
-            rho[k][i] = sum((probs[a] * lik(k, a) / lik(true, a) for a in range(A) if probs[a] != 0), Fraction(0))
+            rho[k][i] = sum((probs[a] * lik[k][a] / lik[true][a] for a in range(A) if probs[a] != 0), Fraction(0))
     return rho
 
 
@@ -596,8 +596,9 @@ def _solve_milp(prog, objective, margin, time_limit, cuts=(), slack=False):
     options = {"mip_rel_gap": 1e-9}
     if time_limit is not None:
         options["time_limit"] = time_limit
-    args = dict(integrality=np.r_[np.zeros(n + off), np.ones(nb)],
-                bounds=Bounds(np.r_[lo, np.zeros(nb)], np.r_[hi, np.ones(nb)]), constraints=LinearConstraint(A, lb, ub))
+    args = {"integrality": np.r_[np.zeros(n + off), np.ones(nb)],
+            "bounds": Bounds(np.r_[lo, np.zeros(nb)], np.r_[hi, np.ones(nb)]),
+            "constraints": LinearConstraint(A, lb, ub)}
     res = milp(c, options=options, **args)
     if res.status == 4:  # HiGHS's presolve sometimes ends in "Solve error" on tiny degenerate problems
         res = milp(c, options={**options, "presolve": False}, **args)
@@ -714,7 +715,8 @@ def _solve_exact(A, b):
     for col in range(n):
         piv = next((r for r in range(col, n) if M[r][col] != 0), None)
         if piv is None:
-            raise SolverError("worst_step: the tight constraints of the optimal vertex are singular in exact arithmetic")
+            raise SolverError("worst_step: the tight constraints of the optimal vertex are singular in exact "
+                              "arithmetic")
         M[col], M[piv] = M[piv], M[col]
         inv = 1 / M[col][col]
         M[col] = [v * inv for v in M[col]]

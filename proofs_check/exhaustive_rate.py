@@ -33,7 +33,7 @@ printed test the distribution of ``rate / lambda`` shows how far claim 6's failu
 
 import time
 from fractions import Fraction
-from itertools import combinations, permutations, product
+from itertools import combinations, pairwise, permutations, product
 
 from gbs_theory._rng import as_generator
 from gbs_theory.errors import SolverError
@@ -42,12 +42,18 @@ from gbs_theory.noise import NoiseModel
 from gbs_theory.strategies.gbs import GBS
 from gbs_theory.worst_step import worst_step
 
-from .exact import Instance, coherence_exact, neighborliness, one_step_ratio, query_options
+from .exact import (
+    Instance,
+    coherence_exact,
+    neighborliness,
+    one_step_ratio,
+    query_options,
+)
 from .result import CheckResult, verdict_of
 from .witness import evaluator, make_witness
 
-__all__ = ["check", "run", "enumerate_spaces", "instances", "NOISE_GRID", "SIZES", "RULES", "STATEMENT", "REPAIRED",
-           "BINS"]
+__all__ = ["BINS", "NOISE_GRID", "REPAIRED", "RULES", "SIZES", "STATEMENT", "check", "enumerate_spaces", "instances",
+           "run"]
 
 STATEMENT = ("Theorem 2's per-step rate: Algorithm 1 (pair test W > c_t as printed) has E[C_{t+1} | F_t] <= "
              "(1 - lambda) C_t at every belief, lambda = eps min((1 - c*)/2, 1/4), on every 1-neighborly space with "
@@ -165,7 +171,7 @@ def _evaluate(data):
 
 
 def _bin(ratio):
-    edges = ("< 0",) + tuple(f"[{a}, {b})" for a, b in zip(BINS, BINS[1:])) + (">= 1",)
+    edges = ("< 0",) + tuple(f"[{a}, {b})" for a, b in pairwise(BINS)) + (">= 1",)
     return edges[sum(ratio >= e for e in BINS)]
 
 
@@ -185,8 +191,9 @@ def run(items=None, *, limit=None):
         ``instances`` (total), ``solved``, ``complete``; per rule: ``min_ratio`` (of the
         exact witness rate to lambda), ``min_lower_ratio`` (of the MILP bound), ``verified``
         (``lower >= lambda``), ``below`` (exact witnesses with ``rate < lambda``),
-        ``undecided`` (including ``errors``, solves that raised SolverError), ``histogram`` of ``rate / lambda``, ``worst`` (the instance of the
-        smallest ratio with its witness belief); ``noise_spread`` (largest spread of
+        ``undecided`` (including ``errors``, solves that raised SolverError), ``histogram`` of
+        ``rate / lambda``, ``worst`` (the instance of the smallest ratio with its witness
+        belief); ``noise_spread`` (largest spread of
         ``rate / lambda`` over the noise grid for one space and true hypothesis); ``seconds``.
     """
     if items is None:
@@ -224,6 +231,9 @@ def run(items=None, *, limit=None):
             "noise_spread": spread, "seconds": time.perf_counter() - start}
 
 
+_SUMMARY = ("rate", "lambda", "query", "lower")  # fields of run()'s "worst" that the witness recomputes
+
+
 def _margin(ratio):
     """``rate / lambda - 1`` (negative: the per-step rate fails)."""
     return None if ratio is None else ratio - 1
@@ -251,7 +261,7 @@ def check(rng=None, budget=None):
     repaired_ok = repaired["below"] == 0 and repaired["undecided"] == 0
     witnesses = tuple(make_witness("worst_step_rate", f"Algorithm 1 ({rule}): the exact worst one-step rate over "
                                    f"every belief, at its witness belief, against Theorem 2's lambda",
-                                   {k: v for k, v in r["worst"].items() if k not in ("rate", "lambda", "query", "lower")})
+                                   {k: v for k, v in r["worst"].items() if k not in _SUMMARY})
                       for rule, r in (("alg1_printed", printed), ("alg1_repaired", repaired)) if r["worst"] is not None)
     n_spaces = sum(c["c_star_below_1"] for c in counts.values())
     evidence = (f"{n_spaces} spaces (Assumption 1, 1-neighborly, c* < 1, up to relabelling; "
@@ -267,5 +277,6 @@ def check(rng=None, budget=None):
                        repaired=REPAIRED, verdict=verdict_of(printed_ok and complete, repaired_ok and complete),
                        instances=len(items_run), worst_margin=_margin(printed["min_ratio"]),
                        repaired_margin=_margin(repaired["min_ratio"]), evidence=evidence,
-                       witnesses=witnesses, details={**out, "spaces": counts, "complete": complete, "instances": len(items)},
+                       witnesses=witnesses,
+                       details={**out, "spaces": counts, "complete": complete, "instances": len(items)},
                        seconds=time.perf_counter() - start)

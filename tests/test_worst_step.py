@@ -99,25 +99,25 @@ def test_deterministic():
 
 
 BAD = [
-    ("hs", dict(hs="space"), "'hs' parameter of worst_step must be a HypothesisSpace"),
-    ("one-hypothesis", dict(hs=HypothesisSpace.from_signs([[[1, -1]]])), "at least two hypotheses"),
-    ("noise-type", dict(noise=0.1), "'noise' parameter of worst_step must be a NoiseModel"),
-    ("noise-actions", dict(noise=NoiseModel.per_action(0.1, n_actions=3)), "n_actions = 2"),
-    ("true-range", dict(true_hypothesis=2), "'true_hypothesis' parameter of worst_step"),
-    ("version-3", dict(strategy=GBS(version=3)), "Algorithm 3 stops"),
-    ("iqbc-sampled", dict(strategy=IQBC(committee="sampled")), "not piecewise linear"),
-    ("not-a-rule", dict(strategy=RandomQueries()), "be a GBS or IQBC instance"),
-    ("margin-zero", dict(margin=0.0), "'margin' parameter of worst_step"),
-    ("margin-large", dict(margin=0.5), "'margin' parameter of worst_step"),
-    ("max-cuts", dict(max_cuts=-1), "'max_cuts' parameter of worst_step"),
-    ("impossible-answer", dict(noise=NoiseModel.per_action(0.1, n_actions=2, beta_hat=0.0)),
+    ("hs", {"hs": "space"}, "'hs' parameter of worst_step must be a HypothesisSpace"),
+    ("one-hypothesis", {"hs": HypothesisSpace.from_signs([[[1, -1]]])}, "at least two hypotheses"),
+    ("noise-type", {"noise": 0.1}, "'noise' parameter of worst_step must be a NoiseModel"),
+    ("noise-actions", {"noise": NoiseModel.per_action(0.1, n_actions=3)}, "n_actions = 2"),
+    ("true-range", {"true_hypothesis": 2}, "'true_hypothesis' parameter of worst_step"),
+    ("version-3", {"strategy": GBS(version=3)}, "Algorithm 3 stops"),
+    ("iqbc-sampled", {"strategy": IQBC(committee="sampled")}, "not piecewise linear"),
+    ("not-a-rule", {"strategy": RandomQueries()}, "be a GBS or IQBC instance"),
+    ("margin-zero", {"margin": 0.0}, "'margin' parameter of worst_step"),
+    ("margin-large", {"margin": 0.5}, "'margin' parameter of worst_step"),
+    ("max-cuts", {"max_cuts": -1}, "'max_cuts' parameter of worst_step"),
+    ("impossible-answer", {"noise": NoiseModel.per_action(0.1, n_actions=2, beta_hat=0.0)},
      "likelihood gammahat or betahat > 0"),
 ]
 
 
 @pytest.mark.parametrize("kwargs, message", [b[1:] for b in BAD], ids=[b[0] for b in BAD])
 def test_bad_inputs(kwargs, message):
-    args = {**dict(hs=TWO, noise=NOISE, true_hypothesis=0, strategy=GBS(version=2)), **kwargs}
+    args = {"hs": TWO, "noise": NOISE, "true_hypothesis": 0, "strategy": GBS(version=2), **kwargs}
     with pytest.raises(InvalidInputError, match=message):
         worst_step(**args)
 
