@@ -42,18 +42,13 @@ from gbs_theory.noise import NoiseModel
 from gbs_theory.strategies.gbs import GBS
 from gbs_theory.worst_step import worst_step
 
-from .exact import (
-    Instance,
-    coherence_exact,
-    neighborliness,
-    one_step_ratio,
-    query_options,
-)
-from .result import CheckResult, verdict_of
-from .witness import evaluator, make_witness
+from .exact import Instance, coherence_exact, neighborliness
+from .result import conclude, shortfall
+from .search import Quota, check_budget
+from .witness import make_witness
 
-__all__ = ["BINS", "NOISE_GRID", "REPAIRED", "RULES", "SIZES", "STATEMENT", "check", "enumerate_spaces", "instances",
-           "run"]
+__all__ = ["BINS", "NOISE_GRID", "REPAIRED", "RULES", "SIZES", "STATEMENT", "DEFAULT_BUDGET", "MIN_INSTANCES", "check",
+           "enumerate_spaces", "instances", "run", "witness_data"]
 
 STATEMENT = ("Theorem 2's per-step rate: Algorithm 1 (pair test W > c_t as printed) has E[C_{t+1} | F_t] <= "
              "(1 - lambda) C_t at every belief, lambda = eps min((1 - c*)/2, 1/4), on every 1-neighborly space with "
@@ -65,6 +60,10 @@ NOISE_GRID = {2: ((Fraction(0), Fraction(1, 10)), (Fraction(0), Fraction(1, 4)),
               3: ((Fraction(0), Fraction(1, 10)), (Fraction(0), Fraction(1, 4)), (Fraction(1, 10), Fraction(1, 5)),
                   (Fraction(1, 10), Fraction(3, 10)), (Fraction(1, 5), Fraction(3, 10)))}
 RULES = {"alg1_printed": "c_t", "alg1_repaired": "c_star"}
+# The class has 155 instances (13 spaces x their true hypotheses x 5 noise levels); the check is settled only
+# when every one is solved, so its default budget and its minimum evidence are both the whole class.
+MIN_INSTANCES = 155
+DEFAULT_BUDGET = MIN_INSTANCES
 BINS = (0.0, 0.25, 0.5, 0.75, 1.0)  # rate / lambda histogram edges: < 0, [0, .25), ..., [.75, 1), >= 1
 
 
@@ -157,17 +156,19 @@ def _instance_data(signs, c_star, true, bs, bh, rule, belief):
             "belief": [str(v) for v in belief]}
 
 
-@evaluator("worst_step_rate")
-def _evaluate(data):
-    """``1 - max_q E[C_1 | F_0] / C_0`` over the rule's admissible queries at the belief, against lambda."""
-    signs = tuple(tuple(tuple(int(v) for v in r) for r in h) for h in data["signs"])
-    m, bs, bh = int(data["n_actions"]), Fraction(data["beta_star"]), Fraction(data["beta_hat"])
-    c_star = Fraction(data["c_star"])
-    p = tuple(Fraction(v) for v in data["belief"])
-    inst = Instance(signs=signs, prior=p, true=int(data["true"]), gamma_star=1 - (m - 1) * bs, beta_star=bs,
-                    gamma_hat=1 - (m - 1) * bh, beta_hat=bh)
-    worst = max(one_step_ratio(inst, p, o) for o in query_options(inst, p, data["rule"], c_star=c_star))
-    return 1 - worst, _lambda(m, bs, bh, c_star), ">="
+def witness_data(worst):
+    """A ``per_step`` witness instance (Theorem 2's one-step inequality) at the worst belief ``run`` found.
+
+    The belief becomes the instance's prior, so the witness states ``max_q E[C_1 | F_0] / C_0
+    <= 1 - lambda`` over the rule's admissible queries there, i.e. ``rate >= lambda``; it is
+    evaluated by the same evaluators as Theorem 2's per-step witnesses, the independent one
+    included.
+    """
+    m, bs, bh = int(worst["n_actions"]), Fraction(worst["beta_star"]), Fraction(worst["beta_hat"])
+    inst = Instance(signs=tuple(tuple(tuple(r) for r in h) for h in worst["signs"]),
+                    prior=tuple(Fraction(v) for v in worst["belief"]), true=int(worst["true"]),
+                    gamma_star=1 - (m - 1) * bs, beta_star=bs, gamma_hat=1 - (m - 1) * bh, beta_hat=bh)
+    return {**inst.to_json(), "rule": worst["rule"], "c_star": worst["c_star"]}
 
 
 def _bin(ratio):
@@ -231,52 +232,64 @@ def run(items=None, *, limit=None):
             "noise_spread": spread, "seconds": time.perf_counter() - start}
 
 
-_SUMMARY = ("rate", "lambda", "query", "lower")  # fields of run()'s "worst" that the witness recomputes
-
-
 def _margin(ratio):
     """``rate / lambda - 1`` (negative: the per-step rate fails)."""
     return None if ratio is None else ratio - 1
 
 
-def check(rng=None, budget=None):
+def check(rng=None, budget=None, deadline=None):
     """Exhaustive check of Theorem 2's per-step rate on the class; ``budget`` is a number of instances.
 
-    When ``budget`` is smaller than the class, a random subset (drawn from ``rng``) of that
-    many instances is solved and the verdict cannot be ``holds``: the repair is then not
-    confirmed (``details["complete"]`` is False).
+    Parameters
+    ----------
+    rng : seed or numpy.random.Generator
+        Draws the subset solved when ``budget`` is smaller than the class.
+    budget : int, optional
+        Instances to solve (default: the whole class, :data:`DEFAULT_BUDGET`). Below the
+        class size a random subset of that many is solved and the verdict is ``not settled``:
+        the exhaustive search did not finish.
+    deadline : proofs_check.search.Deadline, optional
+        A time cap; a search it cuts is ``not settled``.
     """
-    rng = as_generator(rng)
-    start = time.perf_counter()
+    rng = as_generator(rng, "exhaustive_rate.check")
     items, counts = instances()
-    if budget is not None and int(budget) < len(items):
-        pick = sorted(rng.choice(len(items), size=max(int(budget), 0), replace=False).tolist())
-        items_run = [items[i] for i in pick]
-    else:
-        items_run = items
+    n = len(items) if budget is None else min(check_budget(budget, "exhaustive_rate.check"), len(items))
+    pick = sorted(rng.choice(len(items), size=n, replace=False).tolist()) if n < len(items) else range(len(items))
+    quota = Quota(n, deadline)
+    items_run = []
+    for i in pick:
+        if not quota.take():
+            break
+        items_run.append(items[i])
     out = run(items_run)
     complete = len(items_run) == len(items)
     printed, repaired = out["alg1_printed"], out["alg1_repaired"]
     printed_ok = printed["below"] == 0 and printed["undecided"] == 0
     repaired_ok = repaired["below"] == 0 and repaired["undecided"] == 0
-    witnesses = tuple(make_witness("worst_step_rate", f"Algorithm 1 ({rule}): the exact worst one-step rate over "
-                                   f"every belief, at its witness belief, against Theorem 2's lambda",
-                                   {k: v for k, v in r["worst"].items() if k not in _SUMMARY})
+    witnesses = tuple(make_witness("per_step", f"Algorithm 1 ({rule}): at the belief where the exact worst one-step "
+                                   f"rate over every belief is attained, against Theorem 2's lambda",
+                                   witness_data(r["worst"]))
                       for rule, r in (("alg1_printed", printed), ("alg1_repaired", repaired)) if r["worst"] is not None)
     n_spaces = sum(c["c_star_below_1"] for c in counts.values())
     evidence = (f"{n_spaces} spaces (Assumption 1, 1-neighborly, c* < 1, up to relabelling; "
                 + "; ".join(f"{k}: {c['c_star_below_1']} (largest K = {c['largest_K']})" for k, c in counts.items())
                 + f"), {len(items)} instances with every true hypothesis and {len(NOISE_GRID[2])} noise levels, "
-                f"{len(items_run)} solved{'' if complete else ' (a random subset: the class is not settled)'}. "
+                f"{len(items_run)} solved. "
                 f"Repaired test W > c*: lower >= lambda on {repaired['verified']}, exact rate < lambda on "
                 f"{repaired['below']}, undecided {repaired['undecided']}; smallest rate / lambda "
-                f"{repaired['min_ratio']}. Printed test W > c_t: rate / lambda histogram {printed['histogram']}, "
-                f"smallest {printed['min_ratio']}. rate / lambda varies by at most {out['noise_spread']:.3g} over "
-                f"the noise grid (it is noise-free under Assumption 1).")
-    return CheckResult(id="exhaustive_rate", title="Theorem 2's per-step rate, exhaustively", statement=STATEMENT,
-                       repaired=REPAIRED, verdict=verdict_of(printed_ok and complete, repaired_ok and complete),
-                       instances=len(items_run), worst_margin=_margin(printed["min_ratio"]),
-                       repaired_margin=_margin(repaired["min_ratio"]), evidence=evidence,
-                       witnesses=witnesses,
-                       details={**out, "spaces": counts, "complete": complete, "instances": len(items)},
-                       seconds=time.perf_counter() - start)
+                f"{_fmt(repaired['min_ratio'])}. Printed test W > c_t: rate / lambda histogram "
+                f"{printed['histogram']}, smallest {_fmt(printed['min_ratio'])}. rate / lambda varies by at most "
+                f"{out['noise_spread']:.3g} over the noise grid (it is noise-free under Assumption 1).")
+    reason = shortfall(len(items_run), MIN_INSTANCES, cut_by_clock=quota.cut,
+                       unfinished=[] if complete else [f"the class ({len(items_run)} of {len(items)} instances)"])
+    details = {k: v for k, v in out.items() if k != "seconds"}  # verdicts carry nothing clock-dependent
+    return conclude(id="exhaustive_rate", title="Theorem 2's per-step rate, exhaustively", statement=STATEMENT,
+                    repaired=REPAIRED, printed_ok=printed_ok, repaired_ok=repaired_ok, reason=reason,
+                    instances=len(items_run), worst_margin=_margin(printed["min_ratio"]),
+                    repaired_margin=_margin(repaired["min_ratio"]), evidence=evidence, witnesses=witnesses,
+                    search_kind="exhaustive", min_instances=MIN_INSTANCES, cut_by_clock=quota.cut,
+                    details={**details, "spaces": counts, "complete": complete, "instances": len(items)})
+
+
+def _fmt(x):
+    return "none" if x is None else f"{x:.6g}"

@@ -23,8 +23,23 @@ import numpy as np
 
 from gbs_theory._validation import fail
 
-from . import (claims, coherence_vs_nowak, corollary1, corollary2, corollary3, eq9, eq11, lemma1, lemma2, situations,
-               structure, theorem1, theorem2, theorem3)
+from . import (
+    claims,
+    coherence_vs_nowak,
+    corollary1,
+    corollary2,
+    corollary3,
+    eq9,
+    eq11,
+    exhaustive_rate,
+    lemma1,
+    lemma2,
+    situations,
+    structure,
+    theorem1,
+    theorem2,
+    theorem3,
+)
 from .search import Deadline, check_budget, split
 
 __all__ = ["SEARCHES", "DERIVED", "IDS", "WEIGHTS", "MIN_INSTANCES", "DEFAULT_BUDGET", "needed", "budgets",
@@ -32,7 +47,8 @@ __all__ = ["SEARCHES", "DERIVED", "IDS", "WEIGHTS", "MIN_INSTANCES", "DEFAULT_BU
 
 _MODULES = {"lemma1": lemma1, "lemma2": lemma2, "theorem1": theorem1, "theorem2": theorem2, "corollary2": corollary2,
             "corollary3": corollary3, "theorem3": theorem3, "eq9": eq9, "eq11": eq11,
-            "coherence_vs_nowak": coherence_vs_nowak, "structure": structure, "claim7": situations}
+            "coherence_vs_nowak": coherence_vs_nowak, "structure": structure, "claim7": situations,
+            "exhaustive_rate": exhaustive_rate}
 SEARCHES = {sid: module.check for sid, module in _MODULES.items()}
 WEIGHTS = {sid: module.DEFAULT_BUDGET for sid, module in _MODULES.items()}
 MIN_INSTANCES = {sid: module.MIN_INSTANCES for sid, module in _MODULES.items()}
@@ -40,7 +56,7 @@ DERIVED = {"corollary1": (("theorem2",), corollary1.derive),
            **{cid: (deps, lambda results, cid=cid: claims.derive(cid, results))
               for cid, deps in claims.DEPENDS.items()}}
 IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "corollary2", "corollary3", "theorem3", "eq9", "eq11",
-       "coherence_vs_nowak", "structure") + tuple(f"claim{i}" for i in range(1, 13))
+       "coherence_vs_nowak", "structure", "exhaustive_rate") + tuple(f"claim{i}" for i in range(1, 13))
 DEFAULT_BUDGET = sum(WEIGHTS.values())
 
 

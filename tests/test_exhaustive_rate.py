@@ -7,7 +7,7 @@ import pytest
 
 from proofs_check import exhaustive_rate as ex
 from proofs_check.exact import coherence_exact, neighborliness
-from proofs_check.result import HOLDS, REPAIRED
+from proofs_check.result import NOT_SETTLED
 from proofs_check.witness import make_witness
 
 
@@ -53,14 +53,18 @@ def test_run_subset_and_witness_replays():
     assert out["solved"] == 4 and out["instances"] == len(items) and not out["complete"]
     rep = out["alg1_repaired"]
     assert rep["below"] == 0 and rep["verified"] + rep["undecided"] == 4
-    data = {k: v for k, v in rep["worst"].items() if k not in ("rate", "lambda", "query", "lower")}
-    w = make_witness("worst_step_rate", "replay", data)
-    assert w.lhs == rep["worst"]["rate"] and w.rhs == rep["worst"]["lambda"] and w.holds
+    w = make_witness("per_step", "replay", ex.witness_data(rep["worst"]))
+    assert Fraction(w.lhs) == 1 - Fraction(rep["worst"]["rate"]) and Fraction(w.rhs) == 1 - Fraction(rep["worst"]["lambda"])
+    assert w.holds
+
+
+def test_the_class_size_is_the_stated_budget():
+    assert len(ex.instances()[0]) == ex.MIN_INSTANCES == ex.DEFAULT_BUDGET
 
 
 def test_budget_too_small_is_not_holds():
     res = ex.check(rng=0, budget=3)
-    assert res.verdict not in (HOLDS, REPAIRED)
+    assert res.verdict == NOT_SETTLED and "did not finish" in res.not_settled_reason
     assert res.details["complete"] is False and res.instances == 3
     assert res.details["instances"] == 155
 
@@ -77,9 +81,8 @@ def test_whole_class_at_one_noise_level():
     rep, pr = out["alg1_repaired"], out["alg1_printed"]
     assert rep["verified"] == 31 and rep["below"] == 0 and rep["min_lower_ratio"] >= 1 - 1e-9
     assert pr["below"] > 0 and pr["min_ratio"] < 1e-4  # claim 6: the printed test has no positive rate
-    w = make_witness("worst_step_rate", "printed", {k: v for k, v in pr["worst"].items()
-                                                    if k not in ("rate", "lambda", "query", "lower")})
-    assert not w.holds and w.lhs == pr["worst"]["rate"]
+    w = make_witness("per_step", "printed", ex.witness_data(pr["worst"]))
+    assert not w.holds and Fraction(w.lhs) == 1 - Fraction(pr["worst"]["rate"])
 
 
 def test_noise_grid_does_not_change_the_ratio():

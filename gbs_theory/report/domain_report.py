@@ -392,7 +392,6 @@ def _structure_sections(problem, structure, out, figures):
 
 def _bound_numbers(problem, noise, structure, delta):
     """The conditions report, epsilon in both forms and Corollary 1's sample complexity for one noise model."""
-
     hs = problem.hypotheses
     report = conditions(hs, noise, problem.true_hypothesis, coherence=structure["coherence"].value,
                         neighborliness=structure["neighborhood"].value["neighborliness"])
