@@ -6,8 +6,9 @@ import os
 import sys
 
 from . import __version__
-from .domains import DOMAINS, get_domain
-from .errors import InvalidInputError, SolverError
+from .domains import DOMAINS, GYMNASIUM_PREFIX, get_domain
+from .errors import InvalidInputError, OptionalDependencyError, SolverError
+from .problem_file import load_problem
 from .report import PAPER_FIGURES, build_figures, build_report
 from .report.cache import CACHE_LOCATION
 from .report.document import fmt
@@ -78,7 +79,32 @@ def _one_of(options, what):
     return parse
 
 
-_domain = _one_of(sorted(DOMAINS), "a domain")
+def _domain(text):
+    """A built-in domain name, or ``gymnasium:<id>`` for an installed and registered Gymnasium environment."""
+    if text.startswith(GYMNASIUM_PREFIX):
+        try:
+            get_domain(text)
+        except OptionalDependencyError as e:
+            raise argparse.ArgumentTypeError(_one_line(e)) from None
+        except InvalidInputError:
+            raise argparse.ArgumentTypeError(f"must name a registered Gymnasium environment with a finite model "
+                                             f"(e.g. gymnasium:FrozenLake-v1); got {text!r}") from None
+        return text
+    if text not in DOMAINS:
+        raise argparse.ArgumentTypeError(f"must be a domain among {', '.join(sorted(DOMAINS))} or "
+                                         f"{GYMNASIUM_PREFIX}<environment id>; got {text!r}")
+    return text
+
+
+def _problem_file(text):
+    """A problem file written by :func:`gbs_theory.save_problem`, loaded and validated."""
+    try:
+        return load_problem(text)
+    except InvalidInputError as e:
+        raise argparse.ArgumentTypeError(f"must be a problem file (see gbs_theory.save_problem); {_one_line(e)}") \
+            from None
+
+
 _figure = _one_of([f.number for f in PAPER_FIGURES], "a figure number")
 
 
@@ -90,7 +116,7 @@ def _options(args):
 
 
 def _describe(args):
-    problem = get_domain(args.domain)(rng=args.seed)
+    problem = args.problem if args.problem is not None else get_domain(args.domain)(rng=args.seed)
     hs = problem.hypotheses
     lines = [
         f"domain        {problem.name}",
@@ -110,7 +136,7 @@ def _describe(args):
 
 
 def _report(args):
-    result = build_report(args.domain, args.out, beta_hat="default" if args.beta_hat is None else args.beta_hat,
+    result = build_report(args.problem if args.problem is not None else args.domain, args.out, beta_hat="default" if args.beta_hat is None else args.beta_hat,
                           verdict_budget=args.verdict_budget, **_options(args))
     total = sum(result.timings.values())
     print(f"wrote {result.html} and {result.markdown} ({total:.1f} s)")
@@ -140,6 +166,15 @@ def _add_common(parser, *, steps_help, steps_default):
     parser.add_argument("--quiet", action="store_true", help="no progress output on stderr")
 
 
+def _add_source(parser, domains):
+    source = parser.add_mutually_exclusive_group()
+    source.add_argument("--domain", type=_domain, default="chain", metavar="NAME",
+                        help=f"one of {domains}, or {GYMNASIUM_PREFIX}ID for a Gymnasium environment with a finite "
+                             "model, e.g. gymnasium:FrozenLake-v1 (needs the gym extra) (default chain)")
+    source.add_argument("--problem", type=_problem_file, default=None, metavar="FILE",
+                        help="a problem file (.npz) written by gbs_theory.save_problem, instead of a domain")
+
+
 def build_parser():
     """The ``gbs-theory`` argument parser (subcommands ``describe``, ``report``, ``figures``)."""
     parser = _Parser(prog="gbs-theory", description=__doc__, epilog=_EPILOG,
@@ -153,15 +188,13 @@ def build_parser():
                               formatter_class=argparse.RawDescriptionHelpFormatter)
 
     describe = command("describe", "summarise a domain's hypothesis space")
-    describe.add_argument("--domain", type=_domain, default="chain", metavar="NAME",
-                          help=f"one of {domains} (default chain)")
+    _add_source(describe, domains)
     describe.add_argument("--seed", type=_seed, default=0, metavar="N", help="random seed, >= 0 (default 0)")
     describe.add_argument("--quiet", action="store_true", help="accepted for symmetry: describe shows no progress")
     describe.set_defaults(func=_describe)
 
     report = command("report", "theory against empirics for one domain: HTML and Markdown report")
-    report.add_argument("--domain", type=_domain, default="chain", metavar="NAME",
-                        help=f"one of {domains} (default chain)")
+    _add_source(report, domains)
     report.add_argument("--out", type=_folder, default=None, metavar="DIR",
                         help="output folder, created if needed (default: a folder named after the domain)")
     _add_common(report, steps_help="queries per trial (default 100)", steps_default=100)
@@ -187,7 +220,7 @@ def build_parser():
 
 _OPTION_OF = {"n_trials": "--trials", "n_steps": "--steps", "seed": "--seed", "beta_hat": "--beta-hat",
               "verdict_budget": "--verdict-budget", "out": "--out", "cache_dir": "--cache-dir",
-              "n_problems": "--mdps", "only": "--only", "problem": "--domain"}
+              "n_problems": "--mdps", "only": "--only", "problem": "--domain or --problem"}
 """The option of each build function argument, to name it in an error message."""
 
 

@@ -158,10 +158,11 @@ def load_problem(path):
     if not path.is_file():
         raise InvalidInputError(f"The 'path' parameter of load_problem must name an existing problem file; "
                                 f"got '{path}' instead.")
+    if not zipfile.is_zipfile(path):
+        raise InvalidInputError(f"The 'path' parameter of load_problem must name an .npz problem file (a zip archive "
+                                f"written by save_problem); got '{path}', which is not a zip archive, instead.")
     try:
-        npz = np.load(path, allow_pickle=False)
-        if not isinstance(npz, np.lib.npyio.NpzFile):
-            raise ValueError(f"a single array of shape {npz.shape}, not an .npz archive")
+        npz = np.load(path, allow_pickle=False)  # a zip archive loads as an NpzFile
         with npz:
             data = {k: npz[k] for k in npz.files}
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:

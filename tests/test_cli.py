@@ -69,6 +69,8 @@ BETA = "--beta-hat: must be a number with 0 < betahat < 1; got"
 BUDGET = "--verdict-budget: must be a non-negative integer (a number of instances; 0 skips the verdicts); got"
 OUT_WRITE = "--out: The 'out' parameter of build_report must be a folder where files can be written; got"
 
+NOT_NPZ = ("The 'path' parameter of load_problem must name an .npz problem file (a zip archive written by "
+           "save_problem); got 'a-file', which is not a zip archive, instead.")
 ERROR_ROWS = [
     # (argv, the one stderr line)
     (["report", "--out", A_FILE], "gbs-theory report: error: --out: The 'out' parameter of build_report must be a "
@@ -109,9 +111,18 @@ ERROR_ROWS = [
     (["report", "--verdict-budget", "2.5"], f"gbs-theory report: error: {BUDGET} '2.5'"),
     (["report", "--verdict-budget", "nan"], f"gbs-theory report: error: {BUDGET} 'nan'"),
     (["report", "--domain", "nowhere"], "gbs-theory report: error: --domain: must be a domain among chain, driver, "
-                                        "grid, puddle, random, trap; got 'nowhere'"),
+                                        "grid, puddle, random, trap or gymnasium:<environment id>; got 'nowhere'"),
     (["describe", "--domain", "nowhere"], "gbs-theory describe: error: --domain: must be a domain among chain, "
-                                          "driver, grid, puddle, random, trap; got 'nowhere'"),
+                                          "driver, grid, puddle, random, trap or gymnasium:<environment id>; got "
+                                          "'nowhere'"),
+    (["report", "--domain", "gymnasium:Nowhere-v0"], "gbs-theory report: error: --domain: must name a registered "
+                                                     "Gymnasium environment with a finite model (e.g. "
+                                                     "gymnasium:FrozenLake-v1); got 'gymnasium:Nowhere-v0'"),
+    (["describe", "--problem", "missing.npz"], "gbs-theory describe: error: --problem: must be a problem file (see "
+                                               "gbs_theory.save_problem); The 'path' parameter of load_problem must "
+                                               "name an existing problem file; got 'missing.npz' instead."),
+    (["report", "--problem", A_FILE, "--out", "r"], "gbs-theory report: error: --problem: must be a problem file "
+                                                    "(see gbs_theory.save_problem); " + NOT_NPZ),
     (["figures", "--only", "99"], "gbs-theory figures: error: --only: must be a figure number among 1, 2, 3, 4, 8, "
                                   "10, 11; got '99'"),
     (["figures", "--only", "1", "5"], "gbs-theory figures: error: --only: must be a figure number among 1, 2, 3, 4, "
@@ -146,6 +157,19 @@ def test_every_mistake_is_one_line_on_stderr_with_status_2(index, error_runs):
     assert not re.search(r"\b_\w+|invalid \w+ value", proc.stderr), "internal names leak into the message"
     assert proc.stdout == ""
     assert not (tmp_path / "cache").exists() or not any((tmp_path / "cache").rglob("*.pkl"))
+
+
+def test_a_problem_file_is_described_and_excludes_a_domain(tmp_path, capsys):
+    from gbs_theory import save_problem
+    from gbs_theory.domains import chain_world
+
+    path = save_problem(chain_world(8, rng=0), tmp_path / "chain8.npz")
+    assert main(["describe", "--problem", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "states |X|    8" in out and "|H| = 7" in out
+    proc = _run(["describe", "--domain", "chain", "--problem", str(path)], tmp_path)
+    assert proc.returncode == EXIT_USAGE
+    assert proc.stderr.splitlines() == ["gbs-theory describe: error: --problem: not allowed with argument --domain"]
 
 
 def test_a_cache_folder_from_the_environment_is_named_as_such(tmp_path):

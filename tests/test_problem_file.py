@@ -191,6 +191,12 @@ def _npy(tmp_path):
     return path
 
 
+def _text(tmp_path):
+    path = tmp_path / "bad.npz"
+    path.write_text("gamma = 0.9")
+    return path
+
+
 def _pickled(tmp_path):
     fields = _fields(tmp_path)
     fields["params"] = np.array([{"a": 1}], dtype=object)
@@ -207,8 +213,10 @@ def _zip_without_arrays(tmp_path):
 BAD_FILES = [
     ("missing", lambda tmp_path: tmp_path / "nowhere.npz",
      r"'path' parameter of load_problem must name an existing problem file; got '.*nowhere.npz'"),
-    ("truncated", _truncated, r"'path' parameter of load_problem must name a readable .npz problem file; .*BadZipFile"),
-    ("npy-not-npz", _npy, r"readable .npz problem file.*a single array of shape \(3,\)"),
+    ("truncated", _truncated, r"'path' parameter of load_problem must name an .npz problem file \(a zip archive "
+                              r"written by save_problem\); got '.*bad.npz', which is not a zip archive"),
+    ("npy-not-npz", _npy, r"must name an .npz problem file .*which is not a zip archive"),
+    ("text", _text, r"must name an .npz problem file .*which is not a zip archive"),
     ("pickled-object", _pickled, r"readable .npz problem file.*allow_pickle=False"),
     ("not-a-problem", _zip_without_arrays, r"'format' field of the problem file '.*bad.npz' must be present"),
     ("wrong-version", _changed(format_version=np.array(2)),

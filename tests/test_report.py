@@ -473,3 +473,20 @@ def test_build_figures_rejects_bad_input(kwargs, message, tmp_path):
     with pytest.raises(InvalidInputError) as exc:
         build_figures(tmp_path, cache_dir=tmp_path, progress=False, **kwargs)
     assert str(exc.value).startswith(message)
+
+
+def test_a_saved_problem_reports_exactly_as_the_one_in_memory(tmp_path):
+    from gbs_theory import load_problem, save_problem
+    from gbs_theory.domains import chain_world
+
+    problem = chain_world(8, rng=1, beta_hat=0.25)
+    loaded = load_problem(save_problem(problem, tmp_path / "chain8.npz"))
+    pages = []
+    for name, p in (("memory", problem), ("file", loaded)):
+        result = build_report(p, tmp_path / name, n_trials=10, n_steps=8, seed=2, verdict_budget=0,
+                              cache_dir=tmp_path / f"cache-{name}", progress=False)
+        data = {f.relative_to(result.out / "data").as_posix(): f.read_text()
+                for f in sorted((result.out / "data").rglob("*")) if f.is_file()}
+        pages.append((result.summary, data))
+    assert pages[0][1], "the report wrote no data files"
+    assert pages[0] == pages[1]

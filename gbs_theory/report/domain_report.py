@@ -41,7 +41,7 @@ from .. import bounds as bounds_module
 from .._validation import check_scalar, fail
 from ..coherence import coherence
 from ..conditions import conditions
-from ..domains import DOMAINS, get_domain
+from ..domains import DOMAINS, GYMNASIUM_PREFIX, get_domain
 from ..experiment import run_experiment
 from ..neighborhood import neighbor_graph, neighborliness
 from ..noise import NoiseModel
@@ -280,8 +280,12 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
     """
     owner = "build_report"
     built = isinstance(problem, Problem)
-    if not built and (not isinstance(problem, str) or problem not in DOMAINS):
-        fail("problem", owner, f"be a Problem or a domain name among {sorted(DOMAINS)}", repr(problem))
+    if not built and (not isinstance(problem, str)
+                      or not (problem in DOMAINS or problem.startswith(GYMNASIUM_PREFIX))):
+        fail("problem", owner, f"be a Problem, a domain name among {sorted(DOMAINS)} or "
+                               f"'{GYMNASIUM_PREFIX}<environment id>'", repr(problem))
+    if not built:
+        get_domain(problem)  # a Gymnasium id is checked (and gymnasium's presence) before any computation
     if built and domain_params:
         fail("domain_params", owner, "be empty when a Problem is given (they are a domain constructor's "
                                      "arguments)", repr(domain_params))
