@@ -29,19 +29,30 @@ R. Cohn, E. Durfee, S. Singh (2011). Comparing action-query strategies in
 semi-autonomous agents. AAAI.
 """
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from .._validation import check_scalar, fail
 from ..belief import TIE_ATOL, distinct_rows, membership_matrix
+from ..errors import ConvergenceWarning
 from ..mdp import FiniteMDP
 from ..noise import NoiseModel
 from ..problem import Problem
-from ..solve import as_state_action_rewards, policy_values, q_values
+from ..solve import as_state_action_rewards, q_values
 from .base import Queries, QueryStrategy, check_tie, tied_choice, uniforms
 
 __all__ = ["EMG", "hypothesis_rewards"]
+
+# Policy iteration's improvement threshold and round limit, q_values's defaults.
+_PI_RTOL = 1e-12
+_PI_MAX_ITER = 10_000
+# Policy evaluation by dense LU up to this many states, in batches of at most this many matrix entries.
+_DENSE_STATES = 300
+_DENSE_CHUNK = 1 << 22
 
 
 def hypothesis_rewards(problem):
@@ -120,25 +131,126 @@ class EMG(QueryStrategy):
     def _gains(self, hs, p):
         mdp = self.mdp
         T, K = p.shape
-        N, A, X = hs.n_cells, hs.n_actions, mdp.n_states
-        R = self.rewards.reshape(K, -1)
+        N, A, X, U = hs.n_cells, hs.n_actions, mdp.n_states, mdp.n_actions
         M = membership_matrix(hs, np.float64)
-        gh = np.broadcast_to(np.asarray(self.noise.gamma_hat, dtype=float), (N,))
-        bh = np.broadcast_to(np.asarray(self.noise.beta_hat, dtype=float), (N,))
-        gh, bh = np.tile(gh, A), np.tile(bh, A)
-        delta = p @ M
-        evidence = bh + (gh - bh) * delta
+        gh = np.tile(np.broadcast_to(np.asarray(self.noise.gamma_hat, dtype=float), (N,)), A)
+        bh = np.tile(np.broadcast_to(np.asarray(self.noise.beta_hat, dtype=float), (N,)), A)
+        evidence = bh + (gh - bh) * (p @ M)
         answer_p = evidence.reshape(T, A, N) / evidence.reshape(T, A, N).sum(axis=1, keepdims=True)
-        mean = p @ R
-        # sum_k M[k, n] p[t, k] R[k, r] as one (A N, K) @ (K, T X A) product
-        weighted = (p.T[:, :, None] * R[:, None, :]).reshape(K, -1)
-        approving = (M.T @ weighted).reshape(A * N, T, -1).transpose(1, 0, 2)
-        after = bh[None, :, None] * mean[:, None, :] + (gh - bh)[None, :, None] * approving
-        after /= evidence[:, :, None]
-        after = after.reshape(T * A * N, X, mdp.n_actions)
-        best = q_values(mdp, after).max(axis=2).reshape(T, A * N, X)
-        policy = q_values(mdp, mean.reshape(T, X, mdp.n_actions)).argmax(axis=2)
-        after = after.reshape(T, A * N, X, mdp.n_actions)
-        current = policy_values(mdp, after.transpose(1, 0, 2, 3), policy).transpose(1, 0, 2)
+        after, mean = _posterior_means(self.rewards, p, M, gh, bh, evidence)
+        policy = q_values(mdp, mean).argmax(axis=2)
+        current = _policy_values(mdp, policy, after)
+        best = _optimal_values(mdp, after.reshape(T * A * N, X, U), np.repeat(policy, A * N, axis=0),
+                               current.reshape(T * A * N, X)).reshape(T, A * N, X)
         loss = (best - current).mean(axis=2).reshape(T, A, N)
         return (answer_p * loss).sum(axis=1)
+
+
+def _posterior_means(rewards, p, M, gh, bh, evidence):
+    """The mean rewards after every answer, (T, A N, X, U), and before, (T, X, U).
+
+    ``p_a(h) ∝ p(h) (bh + (gh - bh) 1[a in A_h])``, so the mean after an answer is
+    ``(bh rbar_p + (gh - bh) sum_h M[h, j] p(h) r_h) / evidence_j``: affine in the current
+    mean and the approving mass, all ``A N`` of them for all rows in one product. State
+    rewards (the same for every action) are multiplied as ``(K, X)`` and broadcast.
+    """
+    T, K = p.shape
+    shape = rewards.shape[1:]
+    state_only = np.array_equal(rewards, np.broadcast_to(rewards[:, :, :1], rewards.shape))
+    R = rewards[:, :, 0] if state_only else rewards.reshape(K, -1)
+    mean = p @ R
+    weighted = (p.T[:, :, None] * R[:, None, :]).reshape(K, -1)
+    approving = (M.T @ weighted).reshape(M.shape[1], T, -1).transpose(1, 0, 2)
+    after = bh[None, :, None] * mean[:, None, :] + (gh - bh)[None, :, None] * approving
+    after /= evidence[:, :, None]
+    if state_only:
+        return (np.broadcast_to(after[..., None], after.shape + shape[1:]),
+                np.broadcast_to(mean[..., None], mean.shape + shape[1:]))
+    return after.reshape(T, -1, *shape), mean.reshape(T, *shape)
+
+
+def _policy_values(mdp, policy, rewards):
+    """``V^{pi_t}`` under every reward of row ``t``: policy (T, X), rewards (T, m, X, U) to (T, m, X).
+
+    The value is linear in the reward, ``V = (I - gamma P_pi)^{-1} r_pi``: one
+    factorisation per row serves its ``m`` right-hand sides.
+    """
+    r_pi = np.take_along_axis(rewards, np.broadcast_to(policy[:, None, :, None], rewards.shape[:3] + (1,)),
+                              axis=3)[..., 0]
+    return _solve_policies(mdp, policy, r_pi.transpose(0, 2, 1)).transpose(0, 2, 1)
+
+
+def _optimal_values(mdp, rewards, policy, values, rtol=_PI_RTOL, max_iter=_PI_MAX_ITER):
+    """``max_a Q*(x, a)`` for each of ``n`` rewards, by policy iteration from a known policy; (n, X).
+
+    ``rewards`` (n, X, U); ``policy`` (n, X) and its exact ``values`` (n, X) under each
+    reward. The rule is :func:`~gbs_theory.solve.q_values`'s: an action replaces the
+    current one only if it improves on it by more than ``tau = rtol max|r| / (1 - gamma)``,
+    for the first maximiser; at a stable policy the result is ``max_a (r + gamma P V)``.
+    Started at the current mean's optimal policy, most rewards stop after one check.
+    """
+    n = rewards.shape[0]
+    tau = rtol * np.abs(rewards).reshape(n, -1).max(axis=1) / (1.0 - mdp.gamma)
+    out = np.empty(values.shape)
+    active = np.arange(n)
+    for _ in range(max_iter):
+        Q = rewards[active] + mdp.gamma * _expected_next(mdp, values)
+        best = Q.max(axis=2)
+        current = np.take_along_axis(Q, policy[:, :, None], axis=2)[:, :, 0]
+        improve = best > current + tau[active, None]
+        changed = improve.any(axis=1)
+        out[active[~changed]] = best[~changed]
+        if not changed.any():
+            return out
+        active, improve = active[changed], improve[changed]
+        policy = np.where(improve, Q[changed].argmax(axis=2), policy[changed])
+        r_pi = np.take_along_axis(rewards[active], policy[:, :, None], axis=2)
+        values = _solve_policies(mdp, policy, r_pi)[:, :, 0]
+    warnings.warn(f"EMG: policy iteration did not stabilise within max_iter={max_iter} rounds for "
+                  f"{active.size} of {n} rewards.", ConvergenceWarning, stacklevel=4)
+    out[active] = best[changed]
+    return out
+
+
+def _expected_next(mdp, V):
+    """``E[V(y) | x, a]`` for a batch ``V`` (n, X); (n, X, U)."""
+    if mdp.is_deterministic:
+        return np.take(V, mdp.next_state, axis=1)
+    out = np.empty(V.shape + (mdp.n_actions,))
+    for a in range(mdp.n_actions):
+        out[:, :, a] = (mdp.P[a] @ V.T).T
+    return out
+
+
+def _solve_policies(mdp, policies, rhs):
+    """``(I - gamma P_pi)^{-1} rhs`` with one policy per row: policies (n, X), rhs (n, X, m) to (n, X, m).
+
+    Dense LU batched over rows (in chunks of bounded memory) up to :data:`_DENSE_STATES`
+    states; beyond, one sparse LU per distinct policy.
+    """
+    X = mdp.n_states
+    n = policies.shape[0]
+    index = policies * X + np.arange(X)
+    if X <= _DENSE_STATES:
+        rows = _transition_rows(mdp)
+        eye = np.eye(X)
+        out = np.empty(rhs.shape)
+        step = max(1, _DENSE_CHUNK // (X * X))
+        for s in range(0, n, step):
+            out[s:s + step] = np.linalg.solve(eye - mdp.gamma * rows[index[s:s + step]], rhs[s:s + step])
+        return out
+    rows = sp.vstack(mdp.P, format="csr") if mdp.is_sparse else sp.csr_array(_transition_rows(mdp))
+    distinct, inverse = np.unique(index, axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    out = np.empty(rhs.shape)
+    eye = sp.eye_array(X, format="csc")
+    for j, idx in enumerate(distinct):
+        members = np.flatnonzero(inverse == j)
+        lu = spla.splu(eye - mdp.gamma * sp.csc_array(rows[idx]))
+        out[members] = np.stack([lu.solve(rhs[k]) for k in members])
+    return out
+
+
+def _transition_rows(mdp):
+    """``P`` as a dense (U X, X) array whose row ``a X + x`` is ``P[a][x, :]``."""
+    return mdp.dense_transitions().reshape(-1, mdp.n_states)
