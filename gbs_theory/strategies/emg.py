@@ -213,11 +213,15 @@ def _optimal_values(mdp, rewards, policy, values, rtol=_PI_RTOL, max_iter=_PI_MA
 
 
 def _expected_next(mdp, V):
-    """``E[V(y) | x, a]`` for a batch ``V`` (n, X); (n, X, U)."""
+    """``E[V(y) | x, a]`` for a batch ``V`` (n, X); (n, X, U), one product for dense ``P``."""
     if mdp.is_deterministic:
         return np.take(V, mdp.next_state, axis=1)
-    out = np.empty(V.shape + (mdp.n_actions,))
-    for a in range(mdp.n_actions):
+    X, U = mdp.n_states, mdp.n_actions
+    if X <= _DENSE_STATES:
+        # rows x U + a of P[a, x, :]
+        return (V @ mdp.dense_transitions().transpose(1, 0, 2).reshape(X * U, X).T).reshape(-1, X, U)
+    out = np.empty(V.shape + (U,))
+    for a in range(U):
         out[:, :, a] = (mdp.P[a] @ V.T).T
     return out
 
