@@ -29,14 +29,21 @@ import sys
 import time
 
 
-def _limit_blas(n):
+def _limit_blas(argv):
+    """Set the BLAS thread count of ``--blas-threads`` (default 1) in the environment, before numpy loads."""
+    n = "1"
+    for i, a in enumerate(argv):
+        if a.startswith("--blas-threads="):
+            n = a.split("=", 1)[1]
+        elif a == "--blas-threads" and i + 1 < len(argv):
+            n = argv[i + 1]
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ[var] = str(n)
+        os.environ[var] = n
 
 
 if __name__ == "__main__":
     # before numpy's BLAS starts its threads
-    _limit_blas(next((a.split("=")[1] for a in sys.argv if a.startswith("--blas-threads=")), "1"))
+    _limit_blas(sys.argv)
 
 import numpy as np  # noqa: E402
 

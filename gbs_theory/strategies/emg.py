@@ -18,10 +18,30 @@ probability of that answer (``l_h = gammahat`` if ``a in A_h``, else ``betahat``
 normalised over ``a``), and ``Vbar`` is the value averaged uniformly over the states
 (a uniform start distribution). Every term is ``>= 0``; EMG queries ``argmax_i``.
 
-Cost per step and trial: one MDP solve per (cell, answer), ``N * A`` of them, batched
-over trials in one :func:`~gbs_theory.solve.q_values` call, plus one policy evaluation
-with ``N * A`` right-hand sides. This is the "evaluation of an MDP policy for each
-state-action pair" the paper's Section 4.1 calls computationally heavy.
+Cost. Naively, one MDP solve per (cell, answer) for every row, ``N * A`` of them, plus a
+policy evaluation under each of the ``N * A`` rewards: the "evaluation of an MDP policy
+for each state-action pair" the paper's Section 4.1 calls computationally heavy. The work
+is shared instead, per step:
+
+* rows with the same posterior (every row at step 0, rows with the same answers later)
+  are computed once (:func:`~gbs_theory.belief.distinct_rows`);
+* ``p_a(h) ∝ p(h) (betahat + (gammahat - betahat) 1[a in A_h([x]_i)])``, so the mean reward
+  after an answer is affine in the current mean and the mean over the approving
+  hypotheses: all ``N * A`` of them, for all rows, are one matrix product;
+* ``pi_p`` comes from one :func:`~gbs_theory.solve.q_values` solve per row, and its values
+  under the ``N * A`` rewards from one factorisation of ``I - gamma P_{pi_p}`` per row
+  (the value of a fixed policy is linear in the reward);
+* ``Vbar*`` of each answer by policy iteration started at ``pi_p`` with those values: one
+  Bellman check for the many answers where ``pi_p`` stays optimal, further exact
+  evaluations only for the others.
+
+Exactness. The policy iteration uses :func:`~gbs_theory.solve.q_values`'s rule (an action
+replaces the current one when it improves on it by more than
+``tau = 1e-12 max|r| / (1 - gamma)``; first maximiser) from another start, so it stops at
+the same optimal policy up to actions within ``tau`` of each other, and the gains agree
+with a solve per answer up to rounding (about ``1e-12``; tested to ``1e-9``). The queries
+are the same unless a cell's gain lies within that difference of the tie boundary
+``max_i EMG(i) - atol``.
 
 References
 ----------
