@@ -271,7 +271,8 @@ def _solve_policies(mdp, policies, rhs):
     for j, idx in enumerate(distinct):
         members = np.flatnonzero(inverse == j)
         lu = spla.splu(eye - mdp.gamma * sp.csc_array(rows[idx]))
-        out[members] = np.stack([lu.solve(rhs[k]) for k in members])
+        block = rhs[members].transpose(1, 0, 2).reshape(X, -1)
+        out[members] = lu.solve(block).reshape(X, members.size, -1).transpose(1, 0, 2)
     return out
 
 
