@@ -214,7 +214,7 @@ def _optimal_values(mdp, rewards, policy, values, rtol=_PI_RTOL, max_iter=_PI_MA
     out = np.empty(values.shape)
     active = np.arange(n)
     for _ in range(max_iter):
-        Q = rewards[active] + mdp.gamma * _expected_next(mdp, values)
+        Q = (rewards if active.size == n else rewards[active]) + mdp.gamma * _expected_next(mdp, values)
         best = Q.max(axis=2)
         current = np.take_along_axis(Q, policy[:, :, None], axis=2)[:, :, 0]
         improve = best > current + tau[active, None]
