@@ -2,8 +2,21 @@
 
 :func:`run_experiment` runs ``n_trials`` independent trials of ``n_steps`` queries for
 each strategy and records, per trial and step, the query, the answer, whether the MAP
-hypothesis is ``h*``, the policy accuracy and the value loss of the learner's policy,
-and the time spent.
+hypothesis is ``h*``, the log posterior of ``h*``, the policy accuracy and the value loss
+of the learner's policy, and the time spent.
+
+MAP ties. Two hypotheses whose posteriors are exactly equal can reach float64
+log-probabilities an ulp or so apart when their likelihoods came in different orders (and
+the error grows with the steps: about ``1e-12`` after ``10**4`` updates). The MAP is
+therefore decided with a tolerance ``tie_atol`` in log space: the hypotheses whose
+log-probability is within ``tie_atol`` of the top one are tied, ``hhat_t`` is the lowest
+index among them, and ``h*`` counts as the MAP only when it is the only one (a tie at the
+top is an error, as in the bounds, which must hold whatever the tie rule). The default is
+:data:`gbs_theory.belief.TIE_ATOL`, the tolerance of the ties in ``A*`` and ``W``: posteriors
+within a relative ``1e-5`` of each other are tied, seven orders of magnitude above the
+rounding of long runs and below the move of any one answer (``|log(gammahat / betahat)|``,
+unless ``betahat`` is within about ``1e-5`` of ``gammahat``, where the answers carry almost
+no information anyway).
 
 Reproducibility. Trial ``i`` draws everything (the strategy's random choices, the
 expert's answers) from its own stream ``gbs_theory._rng.spawn(seed, n)[i]``, which
@@ -35,7 +48,7 @@ import numpy as np
 
 from ._rng import spawn
 from ._validation import check_indices, check_scalar, fail
-from .belief import Beliefs
+from .belief import TIE_ATOL, Beliefs
 from .expert import NoisyExpert
 from .hypotheses import HypothesisSpace
 from .mdp import FiniteMDP
@@ -45,11 +58,13 @@ from .solve import policy_values, q_values
 from .strategies.base import STOP, QueryStrategy
 from .summary import summarize
 
-__all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics"]
+__all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics",
+           "map_decision"]
 
-_FORMAT = 2  # of the stored batches; part of the directory key, so older files are never misread
+_FORMAT = 3  # of the stored batches; part of the directory key, so older files are never misread
+# (3: MAP ties within tie_atol, and log_p_true recorded)
 _PER_STEP = ("state", "cell", "reward_query", "action", "reward_value", "time")
-_PER_STEP_AND_PRIOR = ("map_hypothesis", "map_correct")
+_PER_STEP_AND_PRIOR = ("map_hypothesis", "map_correct", "log_p_true")
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,9 +88,15 @@ class TrialRecords:
     time : ndarray of float64
         Seconds per step, the wall time of the batch's step divided by its size.
     map_hypothesis : ndarray of int64
-        ``hhat_t = argmax_h p_t(h)`` (lowest index among ties), whose policy the learner follows.
+        ``hhat_t = argmax_h p_t(h)``, whose policy the learner follows: the lowest index among
+        the hypotheses whose log-probability is within ``tie_atol`` of the top (module notes).
     map_correct : ndarray of bool
-        Whether ``h*`` is the unique MAP hypothesis (a tie at the top is an error).
+        Whether ``h*`` is the unique MAP hypothesis: no other hypothesis within ``tie_atol``
+        of it in log space (a tie at the top is an error).
+    log_p_true : ndarray of float64
+        ``log p_t(h*)``, the learner's log posterior of ``h*`` (column 0 the prior's); ``-inf``
+        once it underflows. With reward queries, the log of the total mass of the rewards
+        merged into ``h*``.
     accuracy : ndarray of int64
         Number of states where the learner's policy is optimal for ``r*``.
     value_loss : ndarray of float64
@@ -91,6 +112,7 @@ class TrialRecords:
     time: np.ndarray
     map_hypothesis: np.ndarray
     map_correct: np.ndarray
+    log_p_true: np.ndarray
     accuracy: np.ndarray
     value_loss: np.ndarray
 
@@ -99,8 +121,8 @@ class TrialRecords:
         return self.state.shape[0]
 
     def summary(self, confidence=0.95):
-        """A :class:`~gbs_theory.summary.Summary`: P[h_t != h*] with Wilson intervals, mean curves."""
-        return summarize(self.map_correct, self.accuracy, self.value_loss, confidence)
+        """A :class:`~gbs_theory.summary.Summary`: P[h_t != h*] with Wilson intervals, mean curves, E[C_t]."""
+        return summarize(self.map_correct, self.accuracy, self.value_loss, confidence, log_p_true=self.log_p_true)
 
 
 @dataclass(frozen=True, eq=False)
@@ -190,6 +212,7 @@ class _Setup:
     sigma_hat: float
     n_steps: int
     seed: int
+    tie_atol: float
 
 
 def _reward_atoms(problem):
@@ -223,7 +246,8 @@ def _simulate(setup, strategy, start, stop):
     out = {"state": np.full((T, S), -1, dtype=np.int64), "cell": np.full((T, S), -1, dtype=np.int64),
            "reward_query": np.zeros((T, S), dtype=bool), "action": np.full((T, S), -1, dtype=np.int64),
            "reward_value": np.full((T, S), np.nan), "time": np.zeros((T, S)),
-           "map_hypothesis": np.zeros((T, S + 1), dtype=np.int64), "map_correct": np.zeros((T, S + 1), dtype=bool)}
+           "map_hypothesis": np.zeros((T, S + 1), dtype=np.int64), "map_correct": np.zeros((T, S + 1), dtype=bool),
+           "log_p_true": np.zeros((T, S + 1))}
     _record_metrics(setup, beliefs, out, 0)
     rows = np.arange(T)
     for t in range(S):
@@ -253,15 +277,51 @@ def _simulate(setup, strategy, start, stop):
 def _record_metrics(setup, beliefs, out, t):
     log_p = beliefs.log_probabilities
     if setup.atom_hypothesis is not None:
-        p = np.zeros((log_p.shape[0], setup.n_hypotheses))
-        np.add.at(p.T, setup.atom_hypothesis, np.exp(log_p).T)
-        with np.errstate(divide="ignore"):
-            log_p = np.log(p)
-    best = log_p.argmax(axis=1)
-    h_star = setup.true_hypothesis
-    unique_top = (log_p >= log_p[:, [h_star]]).sum(axis=1) == 1
+        log_p = _merged(log_p, setup.atom_hypothesis, setup.n_hypotheses)
+    best, correct = map_decision(log_p, setup.true_hypothesis, setup.tie_atol)
     out["map_hypothesis"][:, t] = best
-    out["map_correct"][:, t] = (best == h_star) & unique_top
+    out["map_correct"][:, t] = correct
+    out["log_p_true"][:, t] = log_p[:, setup.true_hypothesis]
+
+
+def _merged(log_p, atom_hypothesis, n_hypotheses):
+    """``log sum_{j -> k} p(j)`` for each hypothesis k: (T, J) atoms to (T, K), in log space.
+
+    Every group is summed relative to its own maximum, so a hypothesis keeps its
+    log-probability however far below the top it is (``-inf`` only when all its atoms are).
+    """
+    T = log_p.shape[0]
+    top = np.full((T, n_hypotheses), -np.inf)
+    np.maximum.at(top.T, atom_hypothesis, log_p.T)
+    shift = np.where(np.isfinite(top), top, 0.0)
+    total = np.zeros((T, n_hypotheses))
+    np.add.at(total.T, atom_hypothesis, np.exp(log_p - shift[:, atom_hypothesis]).T)
+    with np.errstate(divide="ignore"):
+        return np.log(total) + shift
+
+
+def map_decision(log_p, true_hypothesis, tie_atol=TIE_ATOL):
+    """The MAP hypothesis of each posterior and whether it is ``h*`` alone, ties within ``tie_atol``.
+
+    Parameters
+    ----------
+    log_p : ndarray of float64, shape (T, K)
+        Log posteriors (``-inf`` allowed), one row per trial.
+    true_hypothesis : int
+        ``h*``.
+    tie_atol : float, default :data:`gbs_theory.belief.TIE_ATOL`
+        Log-probabilities within ``tie_atol`` of a row's maximum are tied with it (module notes).
+
+    Returns
+    -------
+    map_hypothesis : ndarray of int64, shape (T,)
+        The lowest index among the hypotheses tied at the top.
+    map_correct : ndarray of bool, shape (T,)
+        Whether ``h*`` is the only hypothesis tied at the top.
+    """
+    top = log_p.max(axis=1, keepdims=True)
+    tied = log_p >= top - tie_atol
+    return tied.argmax(axis=1), tied[:, true_hypothesis] & (tied.sum(axis=1) == 1)
 
 
 def _fingerprint(obj, h):
@@ -362,7 +422,8 @@ def _run_task(setup, strategy, start, stop):
 
 
 def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, noise=None, sigma=None,
-                   sigma_hat=None, directory=None, batch_size=50, n_jobs=1, client=None, progress=True):
+                   sigma_hat=None, tie_atol=TIE_ATOL, directory=None, batch_size=50, n_jobs=1, client=None,
+                   progress=True):
     """Run every strategy for ``n_trials`` trials of ``n_steps`` queries against a noisy expert.
 
     Parameters
@@ -380,6 +441,8 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
         The expert's reward noise (eq. 11); required when a strategy asks for rewards.
     sigma_hat : float, optional
         The learner's ``sigmahat >= sigma``; defaults to ``sigma``.
+    tie_atol : float, default :data:`gbs_theory.belief.TIE_ATOL`
+        Log-probabilities within ``tie_atol`` of the top are tied for the MAP (module notes), ``>= 0``.
     directory : str or Path, optional
         Where to store finished batches and resume from.
     batch_size : int, default 50
@@ -410,6 +473,7 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
     seed = check_scalar(seed, "seed", owner, kind=numbers.Integral, low=0)
     batch_size = check_scalar(batch_size, "batch_size", owner, kind=numbers.Integral, low=1)
     n_jobs = check_scalar(n_jobs, "n_jobs", owner, kind=numbers.Integral, low=1)
+    tie_atol = check_scalar(tie_atol, "tie_atol", owner, low=0.0)
     noise = problem.noise if noise is None else noise
     if not isinstance(noise, NoiseModel):
         fail("noise", owner, "be a NoiseModel", f"an object of type {type(noise).__name__}")
@@ -426,7 +490,7 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
         atoms, atom_hypothesis, rewards = problem.hypotheses, None, None
     expert = NoisyExpert.from_problem(problem, noise=noise, sigma=sigma)
     setup = _Setup(atoms, atom_hypothesis, problem.hypotheses.n_hypotheses, problem.true_hypothesis, rewards,
-                   noise, expert, sigma_hat, n_steps, seed)
+                   noise, expert, sigma_hat, n_steps, seed, tie_atol)
     root = None
     if directory is not None:
         if not isinstance(directory, (str, os.PathLike)):
@@ -437,7 +501,7 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
             if taken.setdefault(_safe(name), name) != name:
                 fail("strategies", owner, "have names that stay distinct as folder names (letters, digits, - and _ "
                      "are kept, other characters become _)", f"{taken[_safe(name)]!r} and {name!r}")
-        key = _digest(_FORMAT, _problem_key(problem), noise, sigma, sigma_hat, n_steps, seed)
+        key = _digest(_FORMAT, _problem_key(problem), noise, sigma, sigma_hat, n_steps, seed, tie_atol)
         root = Path(directory) / f"{_safe(problem.name)}-{key}"
     tasks, done, folders = [], {}, {}
     for name, strategy in named.items():
@@ -449,7 +513,8 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
     if root is not None:
         _write_json(root / "experiment.json", {
             "problem": problem.name, "params": {k: repr(v) for k, v in problem.params.items()},
-            "noise": repr(noise), "sigma": sigma, "sigma_hat": sigma_hat, "n_steps": n_steps, "seed": seed})
+            "noise": repr(noise), "sigma": sigma, "sigma_hat": sigma_hat, "n_steps": n_steps, "seed": seed,
+            "tie_atol": tie_atol, "format": _FORMAT})
         for name, strategy in named.items():
             _write_json(folders[name] / "strategy.json", {"name": name, "repr": repr(strategy)})
     n_computed = {name: 0 for name in named}

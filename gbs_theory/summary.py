@@ -1,4 +1,4 @@
-"""Summaries of Monte-Carlo runs: error rates with Wilson intervals, mean curves."""
+"""Summaries of Monte-Carlo runs: error rates with Wilson intervals, mean curves, the odds of h*."""
 
 import numbers
 from dataclasses import dataclass
@@ -8,7 +8,10 @@ import numpy as np
 
 from ._validation import check_array, check_finite, check_scalar, fail
 
-__all__ = ["wilson_interval", "Summary", "summarize"]
+__all__ = ["wilson_interval", "Summary", "summarize", "odds_of_truth"]
+
+_LOG_P_SLACK = 1e-9
+"""How far above 0 a recorded log-probability may be (the rounding of a normalised posterior)."""
 
 
 def wilson_interval(successes, n, confidence=0.95):
@@ -81,6 +84,15 @@ class Summary:
     value_loss : ndarray of shape (S + 1,)
         Mean value loss.
     confidence : float
+    odds_mean : ndarray of shape (S + 1,) or None
+        Empirical ``E[C_t]``, the mean over the trials of Lemma 2's odds
+        ``C_t = (1 - p_t(h*)) / p_t(h*)`` (:func:`odds_of_truth`), to set beside the bound
+        ``C_0 (1 - rate)^t`` (docs/theory/statements.md, Lemma 2 and eq. 13). ``inf`` at the
+        steps where some trial's ``p_t(h*)`` is below about ``1e-308`` (its odds overflow).
+        None when the log posteriors of ``h*`` were not given.
+    odds_stderr : ndarray of shape (S + 1,) or None
+        Its standard error, ``std(C_t, ddof=1) / sqrt(n_trials)``; ``inf`` where the mean
+        is, NaN with a single trial.
     """
 
     n_trials: int
@@ -91,9 +103,37 @@ class Summary:
     accuracy: np.ndarray
     value_loss: np.ndarray
     confidence: float
+    odds_mean: np.ndarray = None
+    odds_stderr: np.ndarray = None
 
 
-def summarize(map_correct, accuracy, value_loss, confidence=0.95):
+def odds_of_truth(log_p_true):
+    """Lemma 2's odds ``C = (1 - p(h*)) / p(h*) = expm1(-log p(h*))`` from ``log p(h*)``.
+
+    ``expm1`` keeps the relative precision where ``p(h*)`` is close to 1 (where
+    ``(1 - p) / p`` would cancel to 0); the result overflows to ``inf`` once
+    ``-log p(h*) > log(DBL_MAX) ~ 709.78`` (``p(h*) < ~1e-308``) and is ``inf`` at
+    ``log p = -inf``. A log-probability rounded just above 0 gives ``C = 0``.
+
+    Parameters
+    ----------
+    log_p_true : ndarray of float64
+        ``log p(h*)``, any shape; ``<= 0`` up to rounding, ``-inf`` allowed.
+
+    Returns
+    -------
+    ndarray of float64, same shape, ``>= 0``
+
+    Examples
+    --------
+    >>> float(odds_of_truth(np.log(0.25)))
+    3.0
+    """
+    with np.errstate(over="ignore"):
+        return np.maximum(np.expm1(-np.asarray(log_p_true, dtype=np.float64)), 0.0)
+
+
+def summarize(map_correct, accuracy, value_loss, confidence=0.95, *, log_p_true=None):
     """Summarise per-trial curves into a :class:`Summary`.
 
     Parameters
@@ -104,6 +144,9 @@ def summarize(map_correct, accuracy, value_loss, confidence=0.95):
         Each trial's policy accuracy and value loss at each step, finite.
     confidence : float, default 0.95
         Of the Wilson intervals.
+    log_p_true : array_like of float, shape (n_trials, S + 1), optional
+        Each trial's ``log p_t(h*)``: at most 0 (up to ``1e-9`` of rounding), ``-inf``
+        allowed, never NaN. Gives ``Summary.odds_mean`` and ``odds_stderr``.
 
     Returns
     -------
@@ -118,6 +161,28 @@ def summarize(map_correct, accuracy, value_loss, confidence=0.95):
     n = map_correct.shape[0]
     errors = (~map_correct).sum(axis=0)
     low, high = wilson_interval(errors, n, confidence)
+    odds_mean = odds_stderr = None
+    if log_p_true is not None:
+        log_p_true = check_array(log_p_true, "log_p_true", owner, shape=map_correct.shape)
+        bad = np.isnan(log_p_true) | (log_p_true > _LOG_P_SLACK)
+        if bad.any():
+            where = tuple(int(i) for i in np.argwhere(bad)[0])
+            fail("log_p_true", owner, f"hold log-probabilities (at most {_LOG_P_SLACK} above 0, -inf allowed, "
+                 "never NaN)", f"{log_p_true[where].item()!r} at index {where}")
+        odds_mean, odds_stderr = _mean_and_stderr(odds_of_truth(log_p_true))
     return Summary(n_trials=n, steps=np.arange(map_correct.shape[1]), error_rate=errors / n, error_low=low,
                    error_high=high, accuracy=accuracy.mean(axis=0), value_loss=value_loss.mean(axis=0),
-                   confidence=float(confidence))
+                   confidence=float(confidence), odds_mean=odds_mean, odds_stderr=odds_stderr)
+
+
+def _mean_and_stderr(c):
+    """Column means of ``c`` (n, S + 1) and their standard errors; ``inf`` for both where a value is."""
+    n = c.shape[0]
+    infinite = np.isinf(c).any(axis=0)
+    finite = np.where(np.isinf(c), 0.0, c)
+    mean = np.where(infinite, np.inf, finite.mean(axis=0))
+    if n == 1:
+        return mean, np.where(infinite, np.inf, np.nan)
+    with np.errstate(over="ignore", invalid="ignore"):
+        stderr = finite.std(axis=0, ddof=1) / np.sqrt(n)
+    return mean, np.where(infinite, np.inf, stderr)
