@@ -1,5 +1,7 @@
 """run_experiment: records, reproducibility across workers and back ends, resuming; summaries and Wilson intervals."""
 
+from fractions import Fraction as F
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -7,7 +9,8 @@ from hypothesis import strategies as st
 
 from gbs_theory import FiniteMDP, InvalidInputError
 from gbs_theory.domains import chain_world
-from gbs_theory.experiment import learner_policies, policy_metrics, run_experiment
+from gbs_theory.belief import TIE_ATOL, Beliefs
+from gbs_theory.experiment import learner_policies, map_decision, policy_metrics, run_experiment
 from gbs_theory.noise import NoiseModel
 from gbs_theory.problem import make_problem
 from gbs_theory.strategies import EMG, GBS, IQBC, RandomQueries, RewardQueries
@@ -21,8 +24,8 @@ ACCURACY, LOSS = policy_metrics(CHAIN)
 def _same(a, b):
     for name in a.records:
         ra, rb = a.records[name], b.records[name]
-        for field in ("state", "cell", "reward_query", "action", "map_hypothesis", "map_correct", "accuracy",
-                      "value_loss"):
+        for field in ("state", "cell", "reward_query", "action", "map_hypothesis", "map_correct", "log_p_true",
+                      "accuracy", "value_loss"):
             np.testing.assert_array_equal(getattr(ra, field), getattr(rb, field), err_msg=f"{name}.{field}")
         np.testing.assert_array_equal(np.isnan(ra.reward_value), np.isnan(rb.reward_value))
 
@@ -196,6 +199,19 @@ BAD = [
      r"'hypotheses' parameter of policy_metrics must lie in range\(0, 11\); got 99 at index 1"),
     ("metrics-not-a-problem", lambda: policy_metrics(CHAIN.hypotheses), r"'problem' parameter of policy_metrics"),
     ("policies-not-a-space", lambda: learner_policies(CHAIN), r"'hs' parameter of learner_policies"),
+    ("negative-tie-atol", lambda: run_experiment(CHAIN, GBS(), tie_atol=-1e-9),
+     r"^The 'tie_atol' parameter of run_experiment must satisfy 0.0 <= tie_atol; got -1e-09 instead.$"),
+    ("nan-tie-atol", lambda: run_experiment(CHAIN, GBS(), tie_atol=float("nan")),
+     r"'tie_atol' parameter of run_experiment must be finite; got nan"),
+    ("summarize-log-p-shape", lambda: summarize([[True]], [[1.0]], [[0.0]], log_p_true=[[0.0, 0.0]]),
+     r"^The 'log_p_true' parameter of summarize must have shape \(1, 1\); got shape \(1, 2\) instead.$"),
+    ("summarize-log-p-nan", lambda: summarize([[True]], [[1.0]], [[0.0]], log_p_true=[[np.nan]]),
+     r"^The 'log_p_true' parameter of summarize must hold log-probabilities \(at most 1e-09 above 0, -inf allowed, "
+     r"never NaN\); got nan at index \(0, 0\) instead.$"),
+    ("summarize-log-p-positive", lambda: summarize([[True]], [[1.0]], [[0.0]], log_p_true=[[0.5]]),
+     r"'log_p_true' parameter of summarize must hold log-probabilities .*; got 0.5 at index \(0, 0\)"),
+    ("summarize-log-p-strings", lambda: summarize([[True]], [[1.0]], [[0.0]], log_p_true=[["0"]]),
+     r"'log_p_true' parameter of summarize must hold real numbers"),
     ("colliding-folders", lambda: run_experiment(CHAIN, {"GBS v1": GBS(), "GBS_v1": GBS()}, directory="unused"),
      r"'strategies' parameter of run_experiment must have names that stay distinct as folder names .*; got "
      r"'GBS v1' and 'GBS_v1' instead."),
@@ -206,3 +222,251 @@ BAD = [
 def test_bad_inputs(call, message):
     with pytest.raises(InvalidInputError, match=message):
         call()
+
+
+# --- MAP ties within tie_atol -------------------------------------------------------------------------------
+
+def test_map_decision_by_hand():
+    half = np.log(0.5)
+    rows = np.array([[half, half + 1e-15, -np.inf],     # an exact tie reached by different roundings
+                     [half - 1e-3, half + 1e-3, -np.inf],  # a real gap, far above the tolerance
+                     [-np.inf, 0.0, -np.inf]])
+    best, correct = map_decision(rows, 1)
+    np.testing.assert_array_equal(best, [0, 1, 1])
+    np.testing.assert_array_equal(correct, [False, True, True])
+    best, correct = map_decision(rows, 0)
+    np.testing.assert_array_equal(best, [0, 1, 1])
+    assert not correct.any()
+    # without tolerance the rounding decides the first row, as before
+    best, correct = map_decision(rows, 1, tie_atol=0.0)
+    assert best[0] == 1 and correct[0]
+    # the tolerance is inclusive, and measured from the top
+    assert not map_decision(np.array([[-0.5, -0.5 - 2**-20]]), 0, tie_atol=2**-20)[1][0]
+    assert map_decision(np.array([[-0.5, -0.5 - 2**-19]]), 0, tie_atol=2**-20)[1][0]
+
+
+@given(st.lists(st.sampled_from([-np.inf, -3.0, -1.0, -1.0 + 1e-12, -1.0 - 1e-7, -0.5]), min_size=2, max_size=6),
+       st.data())
+def test_map_decision_picks_the_first_of_the_top_ties(values, data):
+    log_p = np.array([values])
+    true = data.draw(st.integers(0, len(values) - 1))
+    atol = data.draw(st.sampled_from([0.0, 1e-9, TIE_ATOL]))
+    (best,), (correct,) = map_decision(log_p, true, atol)
+    top = max(values)
+    tied = [k for k, v in enumerate(values) if v >= top - atol]
+    assert best == tied[0]
+    assert correct == (tied == [true])
+    if correct:
+        assert best == true
+
+
+# The instance on which rounding used to decide an exact tie: K = 3, N = 2, A = 2, per-action noise, GBS version 2.
+TIE_SIGNS = (((1, -1), (-1, 1)), ((-1, 1), (1, -1)), ((-1, 1), (-1, 1)))
+TIE_PRIOR = (F(3, 11), F(4, 11), F(4, 11))
+TIE_BETA_STAR, TIE_BETA_HAT = F(1, 3), F(23, 60)
+
+
+def _sign_problem(signs, prior, true, noise):
+    """One state per cell, no dynamics, r[k, x, a] = h_k(x, a): the hypothesis space is ``signs``."""
+    N, A = len(signs[0]), len(signs[0][0])
+    mdp = FiniteMDP.from_next_state(np.tile(np.arange(N)[:, None], (1, A)), 0.0)
+    problem = make_problem("signs", mdp, np.array(signs, dtype=float), prior=[float(v) for v in prior],
+                           true_reward_index=true, noise=noise, description="test")
+    assert problem.hypotheses.signs.tolist() == [[list(r) for r in h] for h in signs]
+    return problem
+
+
+def _tie_instance():
+    from proofs_check.exact import Instance
+    from proofs_check.instances import noise_values
+
+    return Instance(TIE_SIGNS, TIE_PRIOR, 2, *noise_values(TIE_BETA_STAR, TIE_BETA_HAT, 2), model="per_action")
+
+
+def _tie_run(n_trials, n_steps):
+    noise = NoiseModel.per_action(beta_star=float(TIE_BETA_STAR), n_actions=2, beta_hat=float(TIE_BETA_HAT))
+    problem = _sign_problem(TIE_SIGNS, TIE_PRIOR, 2, noise)
+    return run_experiment(problem, {"gbs": GBS(version=2)}, n_trials=n_trials, n_steps=n_steps, seed=0,
+                          batch_size=n_trials, progress=False).records["gbs"]
+
+
+def test_an_exact_tie_reached_along_different_orders_is_a_tie():
+    """Replaying every trial's answers in rational arithmetic gives the same verdict at every step."""
+    inst = _tie_instance()
+    r = _tie_run(300, 6)
+    exact_ties = 0
+    for n in range(r.n_trials):
+        p = list(TIE_PRIOR)
+        for t in range(7):
+            wrong = any(p[k] >= p[2] for k in (0, 1))
+            assert r.map_correct[n, t] == (not wrong), (n, t, p)
+            exact_ties += any(p[k] == p[2] == max(p) for k in (0, 1))
+            if t < 6:
+                i, a = int(r.cell[n, t]), int(r.action[n, t])
+                w = [p[k] * (inst.gamma_hat if TIE_SIGNS[k][i][a] > 0 else inst.beta_hat) for k in range(3)]
+                p = [v / sum(w) for v in w]
+    assert exact_ties > 0, "the run should reach exact ties between h* and another hypothesis at the top"
+
+
+def test_the_tie_instance_error_matches_the_exact_dp():
+    from proofs_check.exact import error_probability, run_distribution
+
+    inst = _tie_instance()
+    exact = [error_probability(inst, d) for d in run_distribution(inst, "alg2", 6)]
+    assert exact[5] == F(91, 243)  # 0.3745, the DP's value at t = 5
+    n = 8000
+    r = _tie_run(n, 6)
+    low, high = wilson_interval((~r.map_correct).sum(axis=0), n, 0.999)
+    for t in range(7):
+        assert low[t] <= exact[t] <= high[t], (t, float(exact[t]), low[t], high[t])
+
+
+# --- the belief in h* and Lemma 2's odds ---------------------------------------------------------------------
+
+def test_log_p_true_is_the_belief_replayed_from_the_answers(reference):
+    hs, h_star = CHAIN.hypotheses, CHAIN.true_hypothesis
+    for name, r in reference.records.items():
+        assert r.log_p_true.shape == (7, 13) and r.log_p_true.dtype == np.float64
+        beliefs = Beliefs.from_prior(hs, r.n_trials)
+        np.testing.assert_array_equal(r.log_p_true[:, 0], beliefs.log_probabilities[:, h_star])
+        for t in range(r.state.shape[1]):
+            log_p = beliefs.log_probabilities.copy()
+            asked = r.cell[:, t] >= 0
+            if asked.any():
+                log_p[asked] = Beliefs(hs, log_p[asked]).update(r.cell[asked, t], r.action[asked, t],
+                                                                CHAIN.noise).log_probabilities
+            beliefs = Beliefs(hs, log_p)
+            np.testing.assert_allclose(r.log_p_true[:, t + 1], log_p[:, h_star], rtol=0, atol=1e-12,
+                                       err_msg=f"{name}, step {t + 1}")
+        # the MAP is h* alone only where h* holds the top of the posterior
+        assert (r.log_p_true[r.map_correct] >= np.log(1 / hs.n_hypotheses) - 1e-12).all()
+
+
+def test_log_p_true_with_reward_answers_is_the_mass_of_the_merged_rewards():
+    from scipy.special import logsumexp
+
+    from gbs_theory.experiment import _reward_atoms
+
+    problem = _goal_chain()
+    r = run_experiment(problem, RandomQueries(feedback="both"), n_trials=6, n_steps=10, seed=2, sigma=0.1,
+                       progress=False).records["Random-both"]
+    atoms, atom_hypothesis, rewards = _reward_atoms(problem)
+    mine = atom_hypothesis == problem.true_hypothesis
+    assert mine.sum() == 2, "h* merges two rewards here"
+    beliefs = Beliefs.from_prior(atoms, r.n_trials, rewards)
+    for t in range(11):
+        np.testing.assert_allclose(r.log_p_true[:, t], logsumexp(beliefs.log_probabilities[:, mine], axis=1),
+                                   rtol=0, atol=1e-12, err_msg=f"step {t}")
+        if t == 10:
+            break
+        log_p = beliefs.log_probabilities.copy()
+        act, rew = ~r.reward_query[:, t], r.reward_query[:, t]
+        log_p[act] = Beliefs(atoms, log_p[act], rewards).update(r.cell[act, t], r.action[act, t],
+                                                                problem.noise).log_probabilities
+        log_p[rew] = Beliefs(atoms, log_p[rew], rewards).update_reward(r.state[rew, t], r.reward_value[rew, t],
+                                                                      0.1).log_probabilities
+        beliefs = Beliefs(atoms, log_p, rewards)
+
+
+@pytest.mark.parametrize("problem", [chain_world(3, true_boundary=1), CHAIN, _goal_chain(),
+                                     _sign_problem(TIE_SIGNS, TIE_PRIOR, 2, NoiseModel.per_action(0.2, 2))],
+                         ids=["p0=1/2", "p0=1/11", "p0=1/10-merged", "p0=4/11"])
+def test_expected_odds_at_the_prior(problem):
+    s = run_experiment(problem, RandomQueries(), n_trials=5, n_steps=2, seed=0, progress=False).summary("Random")
+    p0 = problem.hypotheses.prior[problem.true_hypothesis]
+    # C_0 = (1 - p0) / p0, to the rounding of log and expm1 (bit for bit where they round exactly: p0 = 1/2)
+    assert s.odds_mean[0] == pytest.approx((1 - p0) / p0, rel=4e-16, abs=0)
+    assert s.odds_stderr[0] <= 1e-15 * s.odds_mean[0]  # every trial starts at the prior
+    if p0 == 0.5:
+        assert s.odds_mean[0] == 1.0
+    assert s.odds_mean.shape == (3,) and (s.odds_mean >= 0).all()
+
+
+def _tiny_chain_instance(beta_star, beta_hat):
+    """chain_world(4)'s hypothesis space (K = 3, N = 4, one optimal action per cell) as an exact instance."""
+    from proofs_check.exact import Instance
+    from proofs_check.instances import noise_values
+
+    chain = chain_world(4, true_boundary=2, beta_star=float(beta_star), beta_hat=float(beta_hat))
+    signs = tuple(tuple(tuple(int(v) for v in row) for row in h) for h in chain.hypotheses.signs)
+    inst = Instance(signs, (F(1, 3),) * 3, chain.true_hypothesis, *noise_values(beta_star, beta_hat, 2))
+    return chain, inst
+
+
+def _exact_odds_moments(inst, horizon):
+    """``E[C_t]`` and ``E[C_t^2]`` for t = 0 .. horizon under Algorithm 2, from the exact DP."""
+    from proofs_check.exact import belief_of, odds, run_distribution
+
+    moments = []
+    for dist in run_distribution(inst, "alg2", horizon):
+        c = [(mass, odds(belief_of(inst, key), inst.true)) for (key, _, _), mass in dist.items()]
+        moments.append((sum(m * v for m, v in c), sum(m * v * v for m, v in c)))
+    return moments
+
+
+def test_expected_odds_decay_as_lemma2_says_and_match_the_exact_dp():
+    """Lemma 2 (beta* <= betahat < 1/2, one optimal action per cell): E[C_t] is non-increasing.
+
+    The exact DP gives E[C_t] and Var[C_t]; the Monte-Carlo mean lies within 4.5 exact standard
+    errors of it at every step, and is far below C_0 at the end (an exact model, betahat =
+    beta*, would keep E[C_t] = C_0: a martingale).
+    """
+    steps, n = 8, 4000
+    chain, inst = _tiny_chain_instance(F(1, 5), F(3, 10))
+    moments = _exact_odds_moments(inst, steps)
+    mean = [m for m, _ in moments]
+    assert mean[0] == 2 and all(b < a for a, b in zip(mean, mean[1:])), [float(m) for m in mean]
+    r = run_experiment(chain, GBS(version=2), n_trials=n, n_steps=steps, seed=11, batch_size=n,
+                       progress=False).records["GBS-v2"]
+    s = r.summary()
+    c = np.expm1(-r.log_p_true)
+    np.testing.assert_allclose(s.odds_mean, c.mean(axis=0), rtol=1e-14)
+    np.testing.assert_allclose(s.odds_stderr, c.std(axis=0, ddof=1) / np.sqrt(n), rtol=1e-12, atol=1e-15)
+    for t, (m, m2) in enumerate(moments):
+        se = float((m2 - m * m) / n) ** 0.5
+        assert abs(s.odds_mean[t] - float(m)) <= 4.5 * se + 1e-12, (t, s.odds_mean[t], float(m), se)
+        assert 0.5 * se <= s.odds_stderr[t] <= 2 * se or se == 0
+    assert s.odds_mean[-1] + 4.5 * s.odds_stderr[-1] < mean[0]
+    _, exact_model = _tiny_chain_instance(F(1, 5), F(1, 5))
+    assert all(m == 2 for m, _ in _exact_odds_moments(exact_model, steps))
+
+
+def test_odds_of_truth_by_hand():
+    from gbs_theory.summary import odds_of_truth
+
+    np.testing.assert_array_equal(odds_of_truth([np.log(0.25), np.log(0.5), 0.0, 1e-17, -np.inf]),
+                                  [3.0, 1.0, 0.0, 0.0, np.inf])
+    # near p = 1 the odds keep their relative precision, where (1 - p) / p cancels to 0
+    assert odds_of_truth(-1e-20) == pytest.approx(1e-20, rel=1e-15)
+    assert (1 - np.exp(-1e-20)) / np.exp(-1e-20) == 0
+    # overflow to inf once p < ~1e-308
+    assert np.isfinite(odds_of_truth(-709.0)) and odds_of_truth(-710.0) == np.inf
+
+
+def test_expected_odds_overflow_and_absent_beliefs():
+    ok, acc, loss = np.ones((3, 2), dtype=bool), np.ones((3, 2)), np.zeros((3, 2))
+    s = summarize(ok, acc, loss, log_p_true=[[np.log(0.5), -800.0], [np.log(0.5), 0.0], [np.log(0.5), -np.inf]])
+    np.testing.assert_array_equal(s.odds_mean, [1.0, np.inf])
+    np.testing.assert_array_equal(s.odds_stderr, [0.0, np.inf])
+    one = summarize(ok[:1], acc[:1], loss[:1], log_p_true=[[np.log(0.25), -1.0]])
+    assert one.odds_mean[0] == 3.0 and np.isnan(one.odds_stderr).all()
+    absent = summarize(ok, acc, loss)
+    assert absent.odds_mean is None and absent.odds_stderr is None
+
+
+def test_stored_batches_of_another_format_or_tolerance_are_not_read(tmp_path, monkeypatch):
+    import gbs_theory.experiment as experiment
+
+    monkeypatch.setattr(experiment, "_FORMAT", 2)
+    old = run_experiment(CHAIN, GBS(), n_trials=3, n_steps=4, seed=0, directory=tmp_path, progress=False)
+    monkeypatch.undo()
+    new = run_experiment(CHAIN, GBS(), n_trials=3, n_steps=4, seed=0, directory=tmp_path, progress=False)
+    assert new.directory != old.directory and new.n_computed == {"GBS-v1": 3}
+    with np.load(next(new.directory.glob("GBS-v1-*/trials_*.npz"))) as data:
+        assert data["log_p_true"].shape == (3, 5)
+    again = run_experiment(CHAIN, GBS(), n_trials=3, n_steps=4, seed=0, directory=tmp_path, progress=False)
+    assert again.n_computed == {"GBS-v1": 0}
+    np.testing.assert_array_equal(again.records["GBS-v1"].log_p_true, new.records["GBS-v1"].log_p_true)
+    looser = run_experiment(CHAIN, GBS(), n_trials=3, n_steps=4, seed=0, tie_atol=1e-3, directory=tmp_path,
+                            progress=False)
+    assert looser.directory != new.directory and looser.n_computed == {"GBS-v1": 3}
