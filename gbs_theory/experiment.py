@@ -13,10 +13,13 @@ log-probability is within ``tie_atol`` of the top one are tied, ``hhat_t`` is th
 index among them, and ``h*`` counts as the MAP only when it is the only one (a tie at the
 top is an error, as in the bounds, which must hold whatever the tie rule). The default is
 :data:`gbs_theory.belief.TIE_ATOL`, the tolerance of the ties in ``A*`` and ``W``: posteriors
-within a relative ``1e-5`` of each other are tied, seven orders of magnitude above the
-rounding of long runs and below the move of any one answer (``|log(gammahat / betahat)|``,
-unless ``betahat`` is within about ``1e-5`` of ``gammahat``, where the answers carry almost
-no information anyway).
+within a relative ``1e-5`` of each other are tied. That is seven orders of magnitude above
+the rounding of long runs and below the move of one action answer,
+``|log(gammahat / betahat)|``, unless ``betahat`` is within about ``1e-5`` of ``gammahat``
+(answers that carry almost no information). Posteriors that differ by less are tied too:
+prior masses within a relative ``1e-5``, or rewards so close that their reward answers
+move them apart by less than ``tie_atol`` in log space; pass a smaller ``tie_atol`` to
+resolve those (no smaller than the rounding, about ``1e-16`` per update).
 
 Reproducibility. Trial ``i`` draws everything (the strategy's random choices, the
 expert's answers) from its own stream ``gbs_theory._rng.spawn(seed, n)[i]``, which
