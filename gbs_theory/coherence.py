@@ -1,7 +1,7 @@
 """The coherence parameter c* of a hypothesis space, as certified zero-sum game values.
 
 For each action ``a`` let ``M_a[h, i] = h([x]_i, a)`` in {-1, +1} (shape (K, N)). The
-coherence of ``a`` is (``../shared/theory.md``, Section 1)
+coherence of ``a`` is (docs/theory/setting.md, coherence)
 
     c_a = min_{mu in Delta(Xi)} max_{h in H} sum_i h([x]_i, a) mu(X_i),   c* = max_a c_a,
 
@@ -26,17 +26,34 @@ dominated by another never matters for the maximiser; removing one kind can crea
 other, so both are repeated until nothing changes. The certificate is recomputed on the
 unreduced matrix, so the reduction is checked too.
 
-Solution. The reduced LP ``min t  s.t.  M mu <= t 1, 1^T mu = 1, mu >= 0`` is built in
-cvxpy and solved with Clarabel by default; the duals of ``M mu <= t`` are ``q``. Because
-``1^T mu = 1``, each row is written with whichever of its +1 or -1 entries are fewer
-(``M mu = 2 P mu - 1 = 1 - 2 (1 - P) mu``), which keeps the constraint matrix sparse. On
-large spaces (the driver domain has N = 16,875 cells and K = 500 hypotheses, and little
-domination) a direct solve is slow, so by default the LP is solved by *double oracle*
-(row and column generation): solve the game restricted to a few rows and columns, add the
-rows and columns that best respond to the restricted solution on the whole matrix, and
-stop when the certificate closes. It terminates (the sets only grow) with the exact value
-up to the solver's accuracy. Only an ``OPTIMAL`` status is accepted: cvxpy reports
-Clarabel's iteration limit as ``USER_LIMIT``, a status it counts as "solution present".
+Solution. The reduced LP ``min t  s.t.  M mu <= t 1, 1^T mu = 1, mu >= 0`` is solved and
+the duals of ``M mu <= t`` are ``q``. Because ``1^T mu = 1``, each row is written with
+whichever of its +1 or -1 entries are fewer (``M mu = 2 P mu - 1 = 1 - 2 (1 - P) mu``),
+which keeps the constraint matrix sparse. On large spaces (the driver domain has
+N = 16,875 cells and K = 500 hypotheses, and little domination) a direct solve is slow, so
+by default the LP is solved by *double oracle* (row and column generation): solve the game
+restricted to a few rows and columns, add the rows and columns that best respond to the
+restricted solution on the whole matrix, and stop when the certificate closes. It
+terminates (the sets only grow) with the exact value up to the solver's accuracy.
+
+Acceptance and fallback. A solution is accepted by its certificate alone: when the bounds
+recomputed in numpy from ``(mu, q)`` on the unreduced game are finite and at most
+``gap_tol`` apart, it is accepted whatever status the solver gave (interior point methods
+often report ``optimal_inaccurate`` on these degenerate games with a certificate far inside
+the tolerance); a missing or non-finite ``(mu, q)`` never passes. Otherwise the same method
+(double oracle or direct) is run again from scratch by the next attempt of the chain
+
+1. the ``solver`` argument with ``solver_options`` (default: Clarabel through cvxpy,
+   Clarabel's default settings);
+2. Clarabel through cvxpy with tighter tolerances, more iterations and no equilibration
+   (``_CLARABEL_RETUNED``);
+3. HiGHS through :func:`scipy.optimize.linprog` (dual simplex on the same sparse LP; a
+   basic solution, so its certificate is usually exact up to rounding);
+
+and :class:`~gbs_theory.errors.SolverError` is raised only when every attempt fails,
+naming each attempt, its status and its certificate gap. ``fallback=False`` keeps only
+the first attempt. Each game records its attempts (``GameSolution.attempts``) and the one
+whose certificate was accepted (``GameSolution.solver``).
 """
 
 import contextlib
@@ -52,12 +69,14 @@ import cvxpy as cp
 import numba as nb
 import numpy as np
 import scipy.sparse as sp
+from scipy.optimize import linprog
 
 from ._validation import check_scalar, fail
 from .errors import AssumptionViolationError, InvalidInputError, SolverError
-from .hypotheses import HypothesisSpace, _rows_first_appearance
+from .hypotheses import HypothesisSpace, rows_first_appearance
 
-__all__ = ["CoherenceResult", "GameSolution", "coherence", "nowak_coherence", "solve_game", "reduce_game"]
+__all__ = ["CoherenceResult", "GameSolution", "SolveAttempt", "coherence", "nowak_coherence", "solve_game",
+           "reduce_game"]
 
 _METHODS = ("oracle", "direct")
 
@@ -65,6 +84,51 @@ _METHODS = ("oracle", "direct")
 # exact check re-evaluates rows and columns: the float rounding of a sum of at most 10^6
 # terms of size <= 1 is far below it.
 _EXACT_MARGIN = 2.0 ** -30
+
+# Second attempt of the chain: Clarabel's gap and feasibility tolerances (default 1e-8)
+# a hundred times tighter, five times its default 200 iterations, and no equilibration
+# (the scaling that stalls it on some degenerate +-1 games).
+_CLARABEL_RETUNED = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10, "max_iter": 1000,
+                     "equilibrate_enable": False}
+
+
+# scipy.optimize.linprog's status codes, named.
+_LINPROG_STATUS = {0: "optimal", 1: "iteration_or_time_limit", 2: "infeasible", 3: "unbounded",
+                   4: "numerical_difficulties"}
+
+
+@dataclass(frozen=True)
+class SolveAttempt:
+    """One attempt of the fallback chain on one game (see the module docstring).
+
+    Attributes
+    ----------
+    solver : str
+        ``"CLARABEL"`` (or whichever ``solver`` was asked for, with ``solver_options``),
+        ``"CLARABEL (retuned)"`` or ``"HIGHS (scipy linprog)"``.
+    status : str
+        The solver's status for the LP whose solution was certified (the last LP of the
+        attempt, e.g. ``"optimal"``, ``"optimal_inaccurate"``, ``"user_limit"``), or what
+        stopped the attempt before a certificate: ``"solver_error"``, ``"max_rounds
+        reached"``, or a status with no (finite) solution.
+    gap : float
+        Width ``upper - lower`` of the certificate recomputed on the unreduced game (in
+        rationals with ``exact=True``); ``nan`` when the attempt produced no certificate.
+    n_solves : int
+        LPs solved by this attempt.
+    n_not_optimal : int
+        Of those, the LPs whose status was not ``"optimal"`` (their solutions were used all
+        the same: only the final certificate counts).
+    solve_time : float
+        Seconds spent inside the solver by this attempt.
+    """
+
+    solver: str
+    status: str
+    gap: float
+    n_solves: int
+    n_not_optimal: int
+    solve_time: float
 
 
 @dataclass(frozen=True)
@@ -88,16 +152,23 @@ class GameSolution:
     method : str
         ``"row of +1"``, ``"column of -1"`` (exact shortcuts), ``"oracle"`` or ``"direct"``.
     status : str
-        The solver's last status (``"optimal"``), or ``"exact"`` for a shortcut.
+        The accepted attempt's status (``"optimal"``, ``"optimal_inaccurate"``, ...; see
+        :class:`SolveAttempt`), or ``"exact"`` for a shortcut.
     reduced_shape : tuple of int
         ``(rows, columns)`` left after the reduction.
     n_solves : int
-        Number of LPs solved.
+        Number of LPs solved, over all attempts.
     solve_time : float
-        Seconds spent inside the solver (as reported by cvxpy).
+        Seconds spent inside the solvers, over all attempts.
     exact_lower, exact_upper : Fraction or None
         With ``exact=True``: the same bounds in rational arithmetic, from ``mu`` and ``q``
         rounded to non-negative rationals and normalised exactly.
+    solver : str
+        The attempt whose certificate was accepted (:attr:`SolveAttempt.solver`), or
+        ``"exact"`` for a shortcut.
+    attempts : tuple of SolveAttempt
+        Every attempt made, in the order of the chain; the last one was accepted. Empty
+        for a shortcut.
     """
 
     value: float
@@ -112,6 +183,8 @@ class GameSolution:
     solve_time: float
     exact_lower: Fraction | None = None
     exact_upper: Fraction | None = None
+    solver: str = "exact"
+    attempts: tuple = ()
 
     @property
     def gap(self):
@@ -121,7 +194,7 @@ class GameSolution:
 
 @dataclass(frozen=True)
 class CoherenceResult:
-    """The coherence of a hypothesis space with its certificate (``../shared/theory.md``, Section 1).
+    """The coherence of a hypothesis space with its certificate (docs/theory/setting.md, coherence).
 
     Attributes
     ----------
@@ -139,8 +212,8 @@ class CoherenceResult:
     gap : float
         ``max_a (upper[a] - lower[a])``.
     games : tuple of GameSolution
-        The solution of each action's game (method, status, reduced size, solver time,
-        exact bounds).
+        The solution of each action's game (method, accepted attempt and every attempt,
+        status, reduced size, solver time, exact bounds).
     wall_time : float
         Seconds for the whole computation.
     """
@@ -171,19 +244,27 @@ class CoherenceResult:
 
 
 def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle",
-              batch=50, max_rounds=10_000, solver_options=None, n_jobs=None):
+              batch=50, max_rounds=10_000, solver_options=None, fallback=True, n_jobs=None):
     """The coherence ``c* = max_a c_a`` of ``(X, H)``, each ``c_a`` a certified game value.
+
+    Each action's game is solved by the chain of attempts of the module docstring: (1)
+    ``solver`` with ``solver_options``, (2) Clarabel with tighter tolerances, more
+    iterations and no equilibration, (3) HiGHS through :func:`scipy.optimize.linprog`.
+    The first attempt whose ``(mu, q)``, recomputed on the unreduced game, brackets
+    ``c_a`` within ``gap_tol`` is accepted, whatever status its solver reported.
 
     Parameters
     ----------
     hs : HypothesisSpace
         K hypotheses, N cells, A actions.
     solver : str, default "CLARABEL"
-        Any LP-capable solver installed for cvxpy (``cvxpy.installed_solvers()``).
+        Any LP-capable solver installed for cvxpy (``cvxpy.installed_solvers()``), tried
+        first.
     gap_tol : float, default 1e-7
         Largest accepted certificate width ``upper - lower`` for every action.
     exact : bool, default False
-        Also verify the certificate in rational arithmetic (``fractions.Fraction``).
+        Judge the certificate in rational arithmetic (``fractions.Fraction``) and keep
+        the exact bounds.
     reduce : bool, default True
         Remove duplicate and dominated rows and columns before solving.
     method : {"oracle", "direct"}, default "oracle"
@@ -191,9 +272,13 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
     batch : int, default 50
         Rows and columns added per round of the double oracle.
     max_rounds : int, default 10000
-        Limit on the rounds of the double oracle.
+        Limit on the rounds of the double oracle, per attempt.
     solver_options : dict, optional
-        Passed to ``cvxpy.Problem.solve`` (e.g. Clarabel's ``max_iter``, ``tol_gap_abs``).
+        Passed to ``cvxpy.Problem.solve`` in the first attempt only (e.g. Clarabel's
+        ``max_iter``, ``tol_gap_abs``).
+    fallback : bool, default True
+        Whether to go on along the chain when the first attempt's certificate fails;
+        with ``False`` only ``solver`` is tried.
     n_jobs : int or None, default None
         Threads solving the A games at once (``None``: one per core, at most A). Clarabel
         and numpy release the GIL; the result does not depend on ``n_jobs``.
@@ -201,14 +286,17 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
     Returns
     -------
     CoherenceResult
+        ``games[a].solver`` names the attempt whose certificate was accepted for action
+        ``a``, ``games[a].attempts`` lists every attempt with its status and gap.
 
     Raises
     ------
     InvalidInputError
-        If an argument is malformed or ``solver`` is not installed.
+        If an argument is malformed, ``solver`` is not installed, or ``solver`` rejects
+        ``solver_options``.
     SolverError
-        If the solver returns a status other than ``OPTIMAL``, or a certificate is wider
-        than ``gap_tol``.
+        If no attempt of the chain certifies some ``c_a`` within ``gap_tol``; the message
+        names every attempt, its status and its certificate gap.
 
     Examples
     --------
@@ -219,7 +307,8 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
     """
     owner = "coherence"
     _check_space(hs, owner)
-    options = _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options)
+    options = _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options,
+                             fallback)
     if n_jobs is None:
         n_jobs = min(hs.n_actions, os.cpu_count() or 1)
     n_jobs = check_scalar(n_jobs, "n_jobs", owner, kind=numbers.Integral, low=1)
@@ -235,7 +324,7 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
 
 
 def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=50,
-                    max_rounds=10_000, solver_options=None):
+                    max_rounds=10_000, solver_options=None, fallback=True):
     """Nowak's (2011) coherence ``min_mu max_h |sum_i h([x]_i) mu(X_i)|``, for two actions.
 
     Nowak's hypotheses are binary, ``h : X -> {-1, +1}``. A space with two actions and
@@ -243,14 +332,14 @@ def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=
     and we read ``h(x) := h(x, 1)``. The absolute value makes the maximiser choose among
     the rows of ``M_1`` and of ``-M_1 = M_0``, so the value is that of the game with the
     stacked matrix ``[M_1; M_0]`` (2K rows), solved and certified as in :func:`coherence`.
-    It is at least ``c* = max(c_0, c_1)`` (claim 11), because the maximiser may then
-    choose the action after seeing ``mu``.
+    It is at least ``c* = max(c_0, c_1)`` (docs/theory/claims.md, claim 11), because the
+    maximiser may then choose the action after seeing ``mu``.
 
     Parameters
     ----------
     hs : HypothesisSpace
         With exactly two actions and Assumption 1.
-    solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options
+    solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options, fallback
         As in :func:`coherence`.
 
     Returns
@@ -265,12 +354,15 @@ def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=
         If ``hs`` does not have two actions.
     AssumptionViolationError
         If some hypothesis has both actions optimal in some cell (no binary reading).
+    SolverError
+        As in :func:`coherence`.
     """
     owner = "nowak_coherence"
     _check_space(hs, owner)
     if hs.n_actions != 2:
         fail("hs", owner, "have exactly two actions (Nowak's binary hypotheses)", f"{hs.n_actions} actions")
-    options = _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options)
+    options = _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options,
+                             fallback)
     if not hs.satisfies_assumption1():
         raise AssumptionViolationError(
             f"The 'hs' parameter of {owner} must satisfy Assumption 1 (one optimal action per hypothesis and "
@@ -280,11 +372,11 @@ def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=
 
 
 def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=50,
-               max_rounds=10_000, solver_options=None):
+               max_rounds=10_000, solver_options=None, fallback=True):
     """Solve and certify the zero-sum game with the +-1 payoff matrix ``payoff`` (R, C).
 
     The row player maximises, the column player minimises. See :func:`coherence` for
-    the parameters and the method; this is its per-action step.
+    the parameters, the method and the chain of attempts; this is its per-action step.
 
     Returns
     -------
@@ -299,14 +391,14 @@ def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=T
     """
     G = _check_payoff(payoff, "solve_game")
     options = _check_options("solve_game", solver, gap_tol, exact, reduce, method, batch, max_rounds,
-                             solver_options)
+                             solver_options, fallback)
     with _quiet_cvxpy():
         return _solve(G, **options)
 
 
 @contextlib.contextmanager
 def _quiet_cvxpy():
-    """Silence cvxpy's "Solution may be inaccurate" warning: the status is judged by :class:`_LP`.
+    """Silence cvxpy's "Solution may be inaccurate" warning: solutions are judged by their certificate.
 
     Warning filters are process-wide, so the filter is set once around all the threads.
     """
@@ -315,24 +407,42 @@ def _quiet_cvxpy():
         yield
 
 
-def _solve(G, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options):
+def _solve(G, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options, fallback):
+    """Shortcut, reduction, then the chain of attempts, each judged by its certificate on ``G``."""
     R, C = G.shape
     shortcut = _shortcut(G)
     if shortcut is not None:
         mu, q, name = shortcut
-        return _certify(G, mu, q, name, "exact", (R, C), 0, 0.0, gap_tol, exact)
+        cert, _ = _certificate(G, mu, q, exact)
+        return GameSolution(**cert, method=name, status="exact", reduced_shape=(R, C), n_solves=0, solve_time=0.0)
     rows, cols = _reduce(G) if reduce else (np.arange(R), np.arange(C))
     sub = G[np.ix_(rows, cols)]
-    lp = _LP(solver, solver_options or {})
-    if method == "direct":
-        mu_s, q_s = lp.solve(sub)
-    else:
-        mu_s, q_s = _double_oracle(sub, lp, batch, max_rounds, gap_tol)
-    mu = np.zeros(C)
-    mu[cols] = mu_s
-    q = np.zeros(R)
-    q[rows] = q_s
-    return _certify(G, mu, q, method, lp.status, (rows.size, cols.size), lp.n_solves, lp.solve_time, gap_tol, exact)
+    attempts = []
+    for lp in _chain(solver, solver_options or {}, fallback):
+        try:
+            if method == "direct":
+                mu_s, q_s = lp.solve(sub)
+            else:
+                mu_s, q_s = _double_oracle(sub, lp, batch, max_rounds, gap_tol)
+        except _AttemptFailed as err:
+            attempts.append(SolveAttempt(lp.name, err.status, float("nan"), lp.n_solves, lp.n_not_optimal,
+                                         lp.solve_time))
+            continue
+        mu = np.zeros(C)
+        mu[cols] = mu_s
+        q = np.zeros(R)
+        q[rows] = q_s
+        cert, gap = _certificate(G, mu, q, exact)
+        attempts.append(SolveAttempt(lp.name, lp.status, gap, lp.n_solves, lp.n_not_optimal, lp.solve_time))
+        if gap <= gap_tol:  # False for nan
+            return GameSolution(**cert, method=method, status=lp.status, reduced_shape=(rows.size, cols.size),
+                                n_solves=sum(a.n_solves for a in attempts),
+                                solve_time=float(sum(a.solve_time for a in attempts)), solver=lp.name,
+                                attempts=tuple(attempts))
+    tried = "; ".join(f"{a.solver} returned status {a.status!r}, certificate gap {a.gap:.3g}" for a in attempts)
+    raise SolverError(f"No attempt certified the value of the {R} x {C} game (reduced to {rows.size} x "
+                      f"{cols.size}, method {method!r}) within gap_tol={gap_tol:g}: {tried}. Loosen gap_tol, "
+                      f"raise max_rounds, or tighten the first solver's tolerances through solver_options.")
 
 
 def reduce_game(payoff):
@@ -375,11 +485,11 @@ def _check_space(hs, owner):
         fail("hs", owner, "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
 
 
-def _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options):
+def _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options, fallback):
     if not isinstance(solver, str) or solver.upper() not in cp.installed_solvers():
         fail("solver", owner, f"be one of the installed cvxpy solvers {cp.installed_solvers()}", repr(solver))
     gap_tol = check_scalar(gap_tol, "gap_tol", owner, low=0, low_inclusive=False)
-    for name, flag in (("exact", exact), ("reduce", reduce)):
+    for name, flag in (("exact", exact), ("reduce", reduce), ("fallback", fallback)):
         if not isinstance(flag, (bool, np.bool_)):
             fail(name, owner, "be a bool", repr(flag))
     if method not in _METHODS:
@@ -389,7 +499,7 @@ def _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rou
     if solver_options is not None and not isinstance(solver_options, dict):
         fail("solver_options", owner, "be a dict or None", f"an object of type {type(solver_options).__name__}")
     return dict(solver=solver.upper(), gap_tol=gap_tol, exact=bool(exact), reduce=bool(reduce), method=method,
-                batch=batch, max_rounds=max_rounds, solver_options=solver_options)
+                batch=batch, max_rounds=max_rounds, solver_options=solver_options, fallback=bool(fallback))
 
 
 def _check_payoff(payoff, owner):
@@ -426,34 +536,36 @@ def _unit(n, i):
 
 
 def _as_distribution(p):
-    p = np.clip(p, 0.0, None)
-    return p / p.sum()
+    """``p`` clipped at 0 and normalised; non-finite when ``p`` has no positive mass or a non-finite entry."""
+    p = np.clip(np.asarray(p, dtype=np.float64), 0.0, None)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return p / p.sum()
 
 
-def _certify(G, mu, q, method, status, reduced_shape, n_solves, solve_time, gap_tol, exact):
+def _certificate(G, mu, q, exact):
+    """The bounds of the game ``G`` (R, C) given by ``mu`` (C,) and ``q`` (R,), and their width.
+
+    Returns ``(fields, gap)``: the :class:`GameSolution` fields ``value, lower, upper, mu,
+    q, exact_lower, exact_upper``, and ``upper - lower`` (in rationals with ``exact``),
+    ``nan`` unless both strategies are finite distributions.
+    """
     mu, q = _as_distribution(mu), _as_distribution(q)
+    nan = float("nan")
+    fields = {"mu": mu, "q": q, "exact_lower": None, "exact_upper": None, "value": nan, "lower": nan, "upper": nan}
+    if not (np.isfinite(mu).all() and np.isfinite(q).all()):
+        return fields, nan
     row_pay = G @ mu
     col_pay = q @ G
     upper, lower = float(row_pay.max()), float(col_pay.min())
-    exact_lower = exact_upper = None
-    if exact:
-        exact_upper = _exact_extreme(G, mu, row_pay, upper, rows=True)
-        exact_lower = _exact_extreme(G, q, col_pay, lower, rows=False)
-        if exact_lower > exact_upper:
-            raise SolverError(f"The exact certificate is inconsistent: lower bound {exact_lower} exceeds upper "
-                              f"bound {exact_upper}; this contradicts weak duality and indicates a bug.")
-        width = exact_upper - exact_lower
-    else:
-        width = upper - lower
-    if width > gap_tol:
-        raise SolverError(f"The certificate of the {G.shape[0]} x {G.shape[1]} game is too wide: "
-                          f"{lower!r} <= value <= {upper!r}, a gap of {float(width):.3g} > gap_tol={gap_tol:g} "
-                          f"(method {method!r}, status {status!r}); loosen gap_tol or tighten the solver's "
-                          f"tolerances through solver_options.")
-    value = 0.5 * (lower + upper)
-    return GameSolution(value=value, lower=lower, upper=upper, mu=mu, q=q, method=method, status=status,
-                        reduced_shape=tuple(int(s) for s in reduced_shape), n_solves=n_solves,
-                        solve_time=float(solve_time), exact_lower=exact_lower, exact_upper=exact_upper)
+    fields |= {"value": 0.5 * (lower + upper), "lower": lower, "upper": upper}
+    if not exact:
+        return fields, upper - lower
+    exact_upper = _exact_extreme(G, mu, row_pay, upper, rows=True)
+    exact_lower = _exact_extreme(G, q, col_pay, lower, rows=False)
+    if exact_lower > exact_upper:
+        raise SolverError(f"The exact certificate is inconsistent: lower bound {exact_lower} exceeds upper "
+                          f"bound {exact_upper}; this contradicts weak duality and indicates a bug.")
+    return fields | {"exact_lower": exact_lower, "exact_upper": exact_upper}, float(exact_upper - exact_lower)
 
 
 def _exact_extreme(G, p, pay, extreme, rows):
@@ -479,64 +591,122 @@ def _exact_extreme(G, p, pay, extreme, rows):
     return Fraction(int(min(values)), total)
 
 
+
+
 # ---------------------------------------------------------------------------------------
-# The LP and the double oracle
+# The chain of LP solvers and the double oracle
+
+
+class _AttemptFailed(Exception):
+    """An attempt stopped before producing strategies to certify; ``status`` says why."""
+
+    def __init__(self, status):
+        super().__init__(status)
+        self.status = status
+
+
+def _chain(solver, solver_options, fallback):
+    """The attempts of the module docstring, each a fresh LP solver keeping its own counts."""
+    yield _CvxpyLP(solver, solver, solver_options, user_options=True)
+    if fallback:
+        yield _CvxpyLP("CLARABEL (retuned)", "CLARABEL", _CLARABEL_RETUNED, user_options=False)
+        yield _HighsLP("HIGHS (scipy linprog)")
 
 
 class _LP:
-    """Builds and solves restricted games in cvxpy, keeping count of solves and solver time."""
+    """Solves restricted games ``min t s.t. G mu <= t, 1^T mu = 1, mu >= 0``, counting solves and solver time.
 
-    def __init__(self, solver, solver_options):
-        self.solver = solver
-        self.solver_options = solver_options
+    Subclasses implement ``_run(G) -> (mu, q, status, seconds)`` with ``mu`` or ``q``
+    None when the solver returned no solution.
+    """
+
+    def __init__(self, name):
+        self.name = name
         self.n_solves = 0
+        self.n_not_optimal = 0
         self.solve_time = 0.0
         self.status = None
 
     def solve(self, G):
-        """Optimal ``(mu, q)`` of the game ``G`` (R, C): ``min t s.t. G mu <= t, 1^T mu = 1, mu >= 0``.
+        """``(mu, q)`` of the game ``G`` (R, C) as distributions, whatever the status, if finite.
 
-        First in the sparse form (each row by its fewer +1 or -1 entries); if the solver
-        does not reach ``OPTIMAL`` there (degenerate games can stall an interior point
-        method just short of its tolerances), once more in the dense +-1 form.
+        Raises ``_AttemptFailed`` when the solver returned no finite strategies.
         """
-        for sparse in (True, False):
-            problem, mu, value_rows = self._problem(G, sparse)
-            try:
-                problem.solve(solver=self.solver, **self.solver_options)
-            except cp.error.SolverError as err:
-                raise SolverError(f"The solver {self.solver} failed on a {G.shape[0]} x {G.shape[1]} game: "
-                                  f"{err}") from err
-            except (TypeError, ValueError, AttributeError) as err:
-                raise InvalidInputError(f"The 'solver_options' parameter of coherence must hold options that "
-                                        f"{self.solver} accepts; got {self.solver_options!r} instead ({err}).") from err
-            self.n_solves += 1
-            self.solve_time += problem.solver_stats.solve_time or 0.0
-            self.status = problem.status
-            if problem.status == cp.OPTIMAL:
-                return _as_distribution(mu.value), _as_distribution(value_rows.dual_value)
-        raise SolverError(f"The solver {self.solver} returned status {problem.status!r} (only {cp.OPTIMAL!r} is "
-                          f"accepted) on a {G.shape[0]} x {G.shape[1]} game, in both the sparse and the dense "
-                          f"form; raise its iteration limit or loosen its tolerances through solver_options.")
+        mu, q, status, seconds = self._run(G)
+        self.n_solves += 1
+        self.n_not_optimal += status != "optimal"
+        self.solve_time += seconds
+        self.status = status
+        if mu is None or q is None:
+            raise _AttemptFailed(f"{status} (no solution)")
+        mu, q = _as_distribution(mu), _as_distribution(q)
+        if not (np.isfinite(mu).all() and np.isfinite(q).all()):
+            raise _AttemptFailed(f"{status} (non-finite strategies)")
+        return mu, q
 
-    @staticmethod
-    def _problem(G, sparse):
-        R, C = G.shape
-        mu = cp.Variable(C, nonneg=True)
+
+def _value_rows(G):
+    """``G mu = coeff @ mu + offset`` for distributions ``mu``, with the sparser of the two forms per row.
+
+    Row ``h`` reads ``2 P_h mu - 1`` (few +1 entries) or ``1 - 2 (1 - P)_h mu`` (few -1
+    entries), ``P = (G > 0)``. Returns ``coeff`` (R, C) in CSR and ``offset`` (R,).
+    """
+    plus = G > 0
+    use_plus = plus.sum(axis=1) <= G.shape[1] / 2
+    coeff = sp.csr_matrix(np.where(use_plus[:, None], 2.0 * plus, -2.0 * ~plus))
+    return coeff, np.where(use_plus, -1.0, 1.0)
+
+
+class _CvxpyLP(_LP):
+    """The LP in cvxpy, solved by ``solver`` with ``options``; ``q`` is the dual of ``G mu <= t``."""
+
+    def __init__(self, name, solver, options, user_options):
+        super().__init__(name)
+        self.solver = solver
+        self.options = options
+        self.user_options = user_options
+
+    def _run(self, G):
+        coeff, offset = _value_rows(G)
+        mu = cp.Variable(G.shape[1], nonneg=True)
         t = cp.Variable()
-        if sparse:
-            plus = G > 0
-            use_plus = plus.sum(axis=1) <= C / 2
-            # Row h reads 2 P_h mu - 1 (few +1 entries) or 1 - 2 (1 - P)_h mu (few -1 entries).
-            coeff = sp.csr_matrix(np.where(use_plus[:, None], 2.0 * plus, -2.0 * ~plus))
-            value_rows = coeff @ mu + np.where(use_plus, -1.0, 1.0) <= t
-        else:
-            value_rows = G.astype(np.float64) @ mu <= t
-        return cp.Problem(cp.Minimize(t), [value_rows, cp.sum(mu) == 1]), mu, value_rows
+        value_rows = coeff @ mu + offset <= t
+        problem = cp.Problem(cp.Minimize(t), [value_rows, cp.sum(mu) == 1])
+        try:
+            problem.solve(solver=self.solver, **self.options)
+        except cp.error.SolverError:
+            return None, None, "solver_error", 0.0
+        except (TypeError, ValueError, AttributeError) as err:
+            if not self.user_options:
+                raise
+            raise InvalidInputError(f"The 'solver_options' parameter of coherence must hold options that "
+                                    f"{self.solver} accepts; got {self.options!r} instead ({err}).") from err
+        return mu.value, value_rows.dual_value, problem.status, problem.solver_stats.solve_time or 0.0
+
+
+class _HighsLP(_LP):
+    """The LP solved by HiGHS through :func:`scipy.optimize.linprog`; ``q`` is minus the marginals of ``G mu <= t``."""
+
+    def _run(self, G):
+        R, C = G.shape
+        coeff, offset = _value_rows(G)
+        start = time.perf_counter()
+        res = linprog(np.r_[np.zeros(C), 1.0], A_ub=sp.hstack([coeff, sp.csr_matrix(-np.ones((R, 1)))]).tocsr(),
+                      b_ub=-offset, A_eq=np.r_[np.ones(C), 0.0][None], b_eq=[1.0],
+                      bounds=[(0, None)] * C + [(None, None)], method="highs")
+        seconds = time.perf_counter() - start
+        status = _LINPROG_STATUS.get(res.status, f"status {res.status}")
+        if res.x is None or res.ineqlin is None:
+            return None, None, status, seconds
+        return res.x[:C], -res.ineqlin.marginals, status, seconds
 
 
 def _double_oracle(G, lp, batch, max_rounds, gap_tol):
-    """Row and column generation: grow a restricted game until its solution certifies the whole game."""
+    """Row and column generation: grow a restricted game until its solution certifies the whole game.
+
+    Restricted solutions are used whatever their status; when one is too inaccurate to
+    make progress the oracle stops early and the certificate on the whole game judges it.
+    """
     R, C = G.shape
     Gf = G.astype(np.float64)
     in_rows = np.zeros(R, dtype=bool)
@@ -562,11 +732,10 @@ def _double_oracle(G, lp, batch, max_rounds, gap_tol):
         new_rows = _best(-row_pay, ~in_rows & (row_pay > value + margin), batch)
         new_cols = _best(col_pay, ~in_cols & (col_pay < col_pay[cols].min() - margin), batch)
         if new_rows.size == 0 and new_cols.size == 0:
-            return mu, q  # nothing left to add; _certify judges the gap
+            return mu, q  # nothing left to add; the certificate judges the gap
         in_rows[new_rows] = True
         in_cols[new_cols] = True
-    raise SolverError(f"The double oracle did not close the certificate in max_rounds={max_rounds} rounds on a "
-                      f"{R} x {C} game; raise max_rounds or batch.")
+    raise _AttemptFailed(f"max_rounds={max_rounds} reached (last status {lp.status})")
 
 
 def _best(score, allowed, n):
@@ -589,7 +758,7 @@ def _undominated_columns(G):
     of ``Z_e = {j : G[e, j] = -1}`` (which always holds ``i``); the intersection is
     computed on bitsets and stops as soon as it holds ``i`` alone.
     """
-    first, _ = _rows_first_appearance(G.T < 0)
+    first, _ = rows_first_appearance(G.T < 0)
     keep = np.zeros(G.shape[1], dtype=bool)
     keep[first] = True
     minus = G[:, first] < 0  # (R, C') once duplicates are merged

@@ -16,14 +16,23 @@ import numpy as np
 from ._validation import check_array, check_probability_vector, fail
 from .solve import solve_optimal_sets
 
-__all__ = ["HypothesisSpace"]
+__all__ = ["HypothesisSpace", "rows_first_appearance"]
 
 
-def _rows_first_appearance(packed):
-    """Group equal rows of a 2-D uint8 array; groups numbered in order of first appearance.
+def rows_first_appearance(packed):
+    """Group the equal rows of a 2-D array, numbering the groups in order of first appearance.
 
-    Returns ``(first, inverse)``: ``first[g]`` is the first row of group ``g`` and
-    ``inverse[j]`` the group of row ``j``.
+    Parameters
+    ----------
+    packed : array_like, shape (R, W)
+        Rows compared byte for byte (e.g. ``numpy.packbits`` output, or booleans).
+
+    Returns
+    -------
+    first : ndarray of int, shape (G,)
+        ``first[g]`` is the first row of group ``g``; increasing.
+    inverse : ndarray of int, shape (R,)
+        ``inverse[j]`` is the group of row ``j``, so ``packed[first[inverse]] == packed``.
     """
     packed = np.ascontiguousarray(packed)
     keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
@@ -138,12 +147,12 @@ class HypothesisSpace:
             prior = check_probability_vector(prior, "prior", owner, size=K_in)
         from ._kernels import pack_state_keys
 
-        first_h, hyp_of_input = _rows_first_appearance(np.packbits(sets.reshape(K_in, X * A), axis=1))
+        first_h, hyp_of_input = rows_first_appearance(np.packbits(sets.reshape(K_in, X * A), axis=1))
         K = first_h.size
         # Groups are numbered by first appearance, so without duplicates first_h (first_x)
         # is the identity and the copies below are skipped.
         merged = sets if K == K_in else sets[first_h]
-        first_x, cell_of_state = _rows_first_appearance(pack_state_keys(merged))
+        first_x, cell_of_state = rows_first_appearance(pack_state_keys(merged))
         on_cells = merged if first_x.size == X else merged[:, first_x, :]
         signs = on_cells.view(np.int8) * np.int8(2) - np.int8(1)
         if prior is None:
