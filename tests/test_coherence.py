@@ -1,6 +1,11 @@
-"""Tests of the coherence LP, its reduction and its certificate (theory.md Section 1, claims 9 and 11)."""
+"""Tests of the coherence LP, its reduction, its certificate and its fallback chain.
+
+See docs/theory/setting.md (coherence) and docs/theory/claims.md, claims 9 and 11.
+"""
 
 from fractions import Fraction
+
+import sys
 
 import numpy as np
 import pytest
@@ -14,14 +19,14 @@ from gbs_theory.errors import AssumptionViolationError, InvalidInputError, Solve
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.neighborhood import is_k_neighborly
 
-from .strategies import hypothesis_spaces
+from .strategies import hypothesis_spaces, one_neighborly_sign_tables, pm_one_matrices
 
 GAP_TOL = 1e-7
+# The module, not the function of the same name that gbs_theory re-exports.
+coherence_module = sys.modules["gbs_theory.coherence"]
 
 small_spaces = hypothesis_spaces(max_hypotheses=7, max_states=9, max_actions=3)
-payoffs = st.tuples(st.integers(1, 9), st.integers(1, 9), st.integers(0, 2**32 - 1)).map(
-    lambda t: np.where(np.random.default_rng(t[2]).random((t[0], t[1])) < np.random.default_rng(t[2] + 1).random(),
-                       1, -1))
+payoffs = pm_one_matrices(max_rows=9, max_cols=9)
 
 
 def reference_value(G):
@@ -48,6 +53,11 @@ def test_certificate_brackets_every_c_a(hs):
     assert (res.lower <= res.per_action).all() and (res.per_action <= res.upper).all()
     assert res.gap <= GAP_TOL and ((res.upper - res.lower) <= GAP_TOL).all()
     assert res.c_star == res.per_action.max()
+    for g in res.games:
+        # The last attempt is the accepted one, and its recorded gap is the game's.
+        assert g.solver == (g.attempts[-1].solver if g.attempts else "exact")
+        assert not g.attempts or g.attempts[-1].gap == pytest.approx(g.gap, abs=1e-15)
+        assert g.n_solves == sum(a.n_solves for a in g.attempts)
     # The certificate is recomputed here from mu and q, on the whole matrices.
     for a in range(hs.n_actions):
         M = hs.signs[:, :, a].astype(float)
@@ -106,11 +116,18 @@ def test_exact_certificate(G):
     assert float(sol.exact_upper) == pytest.approx(sol.upper, abs=1e-12)
 
 
-@given(hypothesis_spaces(max_hypotheses=8, max_states=8, max_actions=3))
-def test_one_neighborly_with_c_star_below_one_bounds_the_size_of_h(hs):
+@given(one_neighborly_sign_tables(max_hypotheses=6, max_cells=9, max_actions=3))
+def test_one_neighborly_with_c_star_below_one_bounds_the_size_of_h(signs):
     # Claim 9: a spanning tree of the 1-neighbour graph has N - 1 edges, each charged to
-    # one hypothesis, and c* < 1 forces every hypothesis to change somewhere.
-    if is_k_neighborly(hs, 1) and coherence(hs).upper.max() < 1.0:
+    # one hypothesis, and c* < 1 forces every hypothesis to change somewhere. The tables
+    # are built 1-neighborly, with c* < 1 unless a hypothesis was left unchanged, so the
+    # branch is taken in most examples (about 94% of them).
+    hs = HypothesisSpace.from_signs(signs)
+    assert is_k_neighborly(hs, 1)
+    unchanged = (signs == signs[:, :1, :]).all(axis=(1, 2)).any()
+    below_one = coherence(hs).upper.max() < 1.0
+    assert below_one == (not unchanged)
+    if below_one:
         assert hs.n_hypotheses <= hs.n_cells - 1
 
 
@@ -121,6 +138,7 @@ def test_chain_world():
     assert res.c_star == -1.0
     np.testing.assert_array_equal(res.per_action, [-1.0, -1.0])
     assert [g.method for g in res.games] == ["column of -1", "column of -1"]
+    assert [(g.solver, g.attempts) for g in res.games] == [("exact", ()), ("exact", ())]
     assert [g.exact_upper for g in res.games] == [Fraction(-1), Fraction(-1)]
 
 
@@ -162,16 +180,63 @@ def test_nowak_is_at_least_c_star(hs):
     assert nowak_coherence(hs).upper >= coherence(hs).lower.max() - 1e-9
 
 
-def test_solver_status_other_than_optimal_raises():
-    G = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
-    with pytest.raises(SolverError, match="returned status 'user_limit'"):
-        solve_game(G, solver_options={"max_iter": 1})
+CYCLIC = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
+# Row 3 is dominated by row 1; the other three form CYCLIC's game, of value 1/3.
+CYCLIC_PLUS_ONE = np.array([[1, 1, -1], [-1, 1, 1], [1, -1, 1], [-1, -1, 1]])
+
+
+def test_a_certificate_is_accepted_whatever_the_status():
+    # Clarabel starts from the uniform strategies, which solve the cyclic game exactly:
+    # stopped after one iteration (status user_limit) its certificate is already closed.
+    sol = solve_game(CYCLIC, solver_options={"max_iter": 1})
+    assert sol.status == "user_limit" and sol.solver == "CLARABEL"
+    assert [(a.solver, a.status, a.n_solves, a.n_not_optimal) for a in sol.attempts] == [
+        ("CLARABEL", "user_limit", 1, 1)]
+    assert sol.gap <= GAP_TOL and sol.value == pytest.approx(1 / 3, abs=1e-9)
+
+
+def test_a_wide_certificate_falls_back_to_the_next_attempt():
+    sol = solve_game(CYCLIC_PLUS_ONE, solver_options={"max_iter": 1}, reduce=False, method="direct")
+    first, second = sol.attempts
+    assert (first.solver, first.status) == ("CLARABEL", "user_limit") and first.gap > GAP_TOL
+    assert second.solver == sol.solver == "CLARABEL (retuned)" and second.gap <= GAP_TOL
+    assert sol.n_solves == 2 and sol.value == pytest.approx(1 / 3, abs=1e-9)
+
+
+def test_without_fallback_a_wide_certificate_raises_naming_the_attempt():
+    with pytest.raises(SolverError, match=r"CLARABEL returned status 'user_limit', certificate gap 0\.\d+\. "):
+        solve_game(CYCLIC_PLUS_ONE, solver_options={"max_iter": 1}, reduce=False, method="direct", fallback=False)
 
 
 def test_certificate_wider_than_tolerance_raises():
-    G = np.array([[1, -1, 1], [1, 1, -1], [-1, 1, 1]])
-    with pytest.raises(SolverError, match="certificate of the 3 x 3 game is too wide"):
-        solve_game(G, gap_tol=1e-300)
+    with pytest.raises(SolverError, match=r"No attempt certified the value of the 3 x 3 game \(reduced to 3 x 3, "
+                                          r"method 'oracle'\) within gap_tol=1e-300: CLARABEL returned status "
+                                          r"'optimal', certificate gap [0-9.e-]+\. "):
+        solve_game(CYCLIC, gap_tol=1e-300, fallback=False)
+
+
+def test_every_attempt_failing_raises_naming_each():
+    # With one round and one column the double oracle cannot close the 4 x 3 game.
+    with pytest.raises(SolverError) as info:
+        solve_game(CYCLIC_PLUS_ONE, reduce=False, batch=1, max_rounds=1)
+    message = str(info.value)
+    for name in ("CLARABEL", "CLARABEL (retuned)", "HIGHS (scipy linprog)"):
+        assert f"{name} returned status 'max_rounds=1 reached (last status optimal)', certificate gap nan" in message
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_a_non_finite_solution_never_passes(monkeypatch, bad):
+    def broken(self, G):
+        return np.full(G.shape[1], bad), np.full(G.shape[0], bad), "optimal", 0.0
+
+    monkeypatch.setattr(coherence_module._CvxpyLP, "_run", broken)
+    sol = solve_game(CYCLIC)
+    assert [a.status for a in sol.attempts[:2]] == ["optimal (non-finite strategies)"] * 2
+    assert sol.solver == "HIGHS (scipy linprog)" and sol.value == pytest.approx(1 / 3, abs=1e-9)
+    monkeypatch.setattr(coherence_module._HighsLP, "_run", broken)
+    with pytest.raises(SolverError, match="HIGHS \\(scipy linprog\\) returned status 'optimal \\(non-finite "
+                                          "strategies\\)', certificate gap nan"):
+        solve_game(CYCLIC)
 
 
 @given(small_spaces)
@@ -203,6 +268,8 @@ BAD_CALLS = [
                  "coherence must be one of 'oracle', 'direct'; got 'simplex' instead.", id="method"),
     pytest.param(lambda: coherence(CHAIN, batch=0), InvalidInputError, "The 'batch' parameter of coherence must "
                  "satisfy 1 <= batch; got 0 instead.", id="batch"),
+    pytest.param(lambda: coherence(CHAIN, fallback="yes"), InvalidInputError, "The 'fallback' parameter of "
+                 "coherence must be a bool; got 'yes' instead.", id="fallback"),
     pytest.param(lambda: coherence(CHAIN, solver_options=[1]), InvalidInputError, "The 'solver_options' parameter "
                  "of coherence must be a dict or None; got an object of type list instead.", id="solver-options"),
     pytest.param(lambda: coherence(CHAIN, n_jobs=0), InvalidInputError, "The 'n_jobs' parameter of coherence must "

@@ -1,0 +1,67 @@
+"""c* on the domains of :mod:`gbs_theory.domains`, seed after seed, against an independent LP.
+
+The reference solves the plain coherence LP of each action (docs/theory/setting.md,
+coherence), ``min t  s.t.  M_a mu <= t 1, 1^T mu = 1, mu >= 0``, with HiGHS through
+:func:`scipy.optimize.linprog` on the whole, unreduced ``M_a``: no reduction, no double
+oracle, no shortcut and nothing shared with :mod:`gbs_theory.coherence`.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from scipy.optimize import linprog
+
+from gbs_theory.coherence import coherence
+from gbs_theory.domains import DOMAINS, puddle_world
+
+TOL = 1e-6
+SEEDS = range(20)
+# The driver domain has 16,875 cells: each seed takes minutes here (space, c* and the
+# reference), so the sweep runs it on fewer seeds.
+DRIVER_SEEDS = range(3)
+PUDDLE_SIZES = (5, 10, 30)
+
+
+def highs_values(hs):
+    """``c_a`` for every action of ``hs``, each from HiGHS on the unreduced LP."""
+    values = []
+    for a in range(hs.n_actions):
+        M = hs.signs[:, :, a].astype(np.float64)
+        K, N = M.shape
+        A_ub = sp.hstack([sp.csr_matrix(M), sp.csr_matrix(-np.ones((K, 1)))]).tocsr()
+        res = linprog(np.r_[np.zeros(N), 1.0], A_ub=A_ub, b_ub=np.zeros(K), A_eq=np.r_[np.ones(N), 0.0][None],
+                      b_eq=[1.0], bounds=[(0, None)] * N + [(None, None)], method="highs")
+        assert res.status == 0, res.message
+        values.append(res.fun)
+    return np.array(values)
+
+
+def assert_matches_highs(hs):
+    res = coherence(hs)
+    reference = highs_values(hs)
+    np.testing.assert_allclose(res.per_action, reference, rtol=0, atol=TOL)
+    assert abs(res.c_star - reference.max()) <= TOL
+    return res
+
+
+CASES = ([pytest.param(name, {}, seed, id=f"{name}-rng{seed}")
+          for name in ("chain", "random", "puddle", "trap", "grid") for seed in SEEDS]
+         + [pytest.param("puddle", {"n": n}, seed, id=f"puddle{n}-rng{seed}") for n in PUDDLE_SIZES for seed in SEEDS]
+         + [pytest.param("driver", {}, seed, id=f"driver-rng{seed}") for seed in DRIVER_SEEDS])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, kwargs, seed", CASES)
+def test_c_star_matches_highs_on_every_domain(name, kwargs, seed):
+    assert_matches_highs(DOMAINS[name](rng=seed, **kwargs).hypotheses)
+
+
+def test_puddle_rng2_is_certified_although_clarabel_reports_inaccurate_solutions():
+    # Clarabel stalls just short of its tolerances on restricted games of this space and
+    # reports optimal_inaccurate; their certificates are far inside gap_tol, so they are
+    # accepted (coherence used to raise SolverError here).
+    res = assert_matches_highs(puddle_world(rng=2).hypotheses)
+    assert res.gap <= 1e-7
+    assert any(a.n_not_optimal > 0 for g in res.games for a in g.attempts)
+    for g in res.games:
+        assert g.solver == g.attempts[-1].solver and g.attempts[-1].gap <= 1e-7
