@@ -78,7 +78,7 @@ def hypothesis_spaces(draw, uniform_prior=False, **table_kwargs):
     return HypothesisSpace.from_signs(signs, prior)
 
 
-__all__ += ["pm_one_matrices", "one_neighborly_sign_tables"]
+__all__ += ["one_neighborly_sign_tables", "pm_one_matrices"]
 
 
 def pm_one_matrices(max_rows=9, max_cols=9, min_side=1):

@@ -3,9 +3,8 @@
 See docs/theory/setting.md (coherence) and docs/theory/claims.md, claims 9 and 11.
 """
 
-from fractions import Fraction
-
 import sys
+from fractions import Fraction
 
 import numpy as np
 import pytest
