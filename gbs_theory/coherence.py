@@ -47,8 +47,9 @@ the tolerance); a missing or non-finite ``(mu, q)`` never passes. Otherwise the 
    Clarabel's default settings);
 2. Clarabel through cvxpy with tighter tolerances, more iterations and no equilibration
    (``_CLARABEL_RETUNED``);
-3. HiGHS through :func:`scipy.optimize.linprog` (dual simplex on the same sparse LP; a
-   basic solution, so its certificate is usually exact up to rounding);
+3. HiGHS through :func:`scipy.optimize.linprog` (``method="highs"``) on the same sparse
+   LP, whose simplex solutions are basic, so their certificates are usually exact up to
+   rounding;
 
 and :class:`~gbs_theory.errors.SolverError` is raised only when every attempt fails,
 naming each attempt, its status and its certificate gap. ``fallback=False`` keeps only

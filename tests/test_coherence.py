@@ -120,7 +120,7 @@ def test_one_neighborly_with_c_star_below_one_bounds_the_size_of_h(signs):
     # Claim 9: a spanning tree of the 1-neighbour graph has N - 1 edges, each charged to
     # one hypothesis, and c* < 1 forces every hypothesis to change somewhere. The tables
     # are built 1-neighborly, with c* < 1 unless a hypothesis was left unchanged, so the
-    # branch is taken in most examples (about 94% of them).
+    # branch is taken in most examples (922 of 1000 in one run).
     hs = HypothesisSpace.from_signs(signs)
     assert is_k_neighborly(hs, 1)
     unchanged = (signs == signs[:, :1, :]).all(axis=(1, 2)).any()

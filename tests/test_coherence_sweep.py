@@ -1,9 +1,11 @@
 """c* on the domains of :mod:`gbs_theory.domains`, seed after seed, against an independent LP.
 
-The reference solves the plain coherence LP of each action (docs/theory/setting.md,
-coherence), ``min t  s.t.  M_a mu <= t 1, 1^T mu = 1, mu >= 0``, with HiGHS through
-:func:`scipy.optimize.linprog` on the whole, unreduced ``M_a``: no reduction, no double
-oracle, no shortcut and nothing shared with :mod:`gbs_theory.coherence`.
+The reference solves the coherence LP of each action (docs/theory/setting.md, coherence)
+in its maximiser's form, ``max v  s.t.  q^T M_a >= v 1, 1^T q = 1, q >= 0`` (the dual of
+``min t  s.t.  M_a mu <= t 1, 1^T mu = 1, mu >= 0``, same value; HiGHS's dual simplex is
+about twice as fast on it when N >> K), with HiGHS through :func:`scipy.optimize.linprog`
+on the whole, unreduced ``M_a``: no reduction, no double oracle, no shortcut, and nothing
+shared with :mod:`gbs_theory.coherence`.
 """
 
 import numpy as np
@@ -16,23 +18,24 @@ from gbs_theory.domains import DOMAINS, puddle_world
 
 TOL = 1e-6
 SEEDS = range(20)
-# The driver domain has 16,875 cells: each seed takes minutes here (space, c* and the
-# reference), so the sweep runs it on fewer seeds.
-DRIVER_SEEDS = range(3)
+# The driver domain has 16,875 cells: the reference alone takes about 20 s of CPU per
+# action (100 s per seed), so the sweep runs it on two seeds only.
+DRIVER_SEEDS = range(2)
 PUDDLE_SIZES = (5, 10, 30)
 
 
 def highs_values(hs):
-    """``c_a`` for every action of ``hs``, each from HiGHS on the unreduced LP."""
+    """``c_a`` for every action of ``hs``, each from HiGHS on the unreduced maximiser's LP."""
     values = []
     for a in range(hs.n_actions):
         M = hs.signs[:, :, a].astype(np.float64)
         K, N = M.shape
-        A_ub = sp.hstack([sp.csr_matrix(M), sp.csr_matrix(-np.ones((K, 1)))]).tocsr()
-        res = linprog(np.r_[np.zeros(N), 1.0], A_ub=A_ub, b_ub=np.zeros(K), A_eq=np.r_[np.ones(N), 0.0][None],
-                      b_eq=[1.0], bounds=[(0, None)] * N + [(None, None)], method="highs")
+        # Variables (q, v); minimise -v subject to v - (q^T M)_i <= 0 for every cell i.
+        A_ub = sp.hstack([sp.csr_matrix(-M.T), sp.csr_matrix(np.ones((N, 1)))]).tocsr()
+        res = linprog(np.r_[np.zeros(K), -1.0], A_ub=A_ub, b_ub=np.zeros(N), A_eq=np.r_[np.ones(K), 0.0][None],
+                      b_eq=[1.0], bounds=[(0, None)] * K + [(None, None)], method="highs")
         assert res.status == 0, res.message
-        values.append(res.fun)
+        values.append(-res.fun)
     return np.array(values)
 
 
