@@ -2,9 +2,9 @@
 
 Two cells ``X_i, X_j`` are *k-neighbours* when at most ``k`` hypotheses have different
 optimal action sets on them, ``|{h in H : A_h([x]_i) != A_h([x]_j)}| <= k``
-(``../shared/theory.md``, Section 1, Definition 1), and ``(X, H)`` is *k-neighborly* when
-the graph of k-neighbours on the cells is connected (Definition 2). Theorem 2 needs a
-1-neighborly space.
+(docs/theory/setting.md, Definition 1), and ``(X, H)`` is *k-neighborly* when the graph of
+k-neighbours on the cells is connected (Definition 2). Theorem 2 needs a 1-neighborly
+space.
 
 The *distance* of two cells is that number of hypotheses: a Hamming distance between the
 cells' rows of optimal sets, one coordinate per hypothesis. Because the cells are the
@@ -23,6 +23,16 @@ from the sizes of a few sample groupings (with ``b = K`` and ``k = 1`` a group h
 exactly the pairs that differ in the masked hypothesis), and an all-pairs scan is used
 when it is cheaper (few cells, or large k). Candidates are verified in compiled code on
 bit-packed rows as they are generated, so memory stays ``O(N K)`` plus the edges.
+
+The neighborliness (the smallest k with a connected k-neighbour graph) is the bottleneck
+edge of a minimum spanning tree. It is found by Prim's algorithm with a threshold: the tree
+grows through every cell within the current threshold ``t`` of it, in any order, and only
+when no such cell is left is ``t`` raised to the distance of the nearest cell outside, which
+is then a proven lower bound (the tree is a whole component of the t-neighbour graph). Each
+cell is compared once with the cells still outside the tree when it joins, so the work falls
+from ``N^2 / 2`` comparisons to about ``N / p`` when a fraction ``p`` of the pairs lie within
+the threshold. Starting at a proven lower bound, the largest nearest-neighbour distance of
+``2 ceil(sqrt(N))`` sample cells, skips the sparse start.
 """
 
 import itertools
@@ -33,6 +43,8 @@ import networkx as nx
 import numba as nb
 import numpy as np
 import scipy.sparse as sp
+from numba.core import types
+from numba.extending import intrinsic
 from scipy.sparse.csgraph import connected_components
 
 from ._validation import check_scalar, fail
@@ -47,7 +59,6 @@ _SORT_COST_PER_CELL = 4.0
 _MAX_GROUPINGS = 4096
 _SAMPLE_GROUPINGS = 3
 _METHODS = ("auto", "hashing", "all_pairs")
-
 
 
 # ---------------------------------------------------------------------------------------
@@ -149,16 +160,25 @@ def neighborliness(hs):
 
     Notes
     -----
-    First tries k = 1 (the case Theorem 2 needs) by hashing; otherwise runs Prim's
-    algorithm on the complete graph in compiled code, ``O(N^2 K A / 64)`` time and
-    ``O(N)`` extra memory.
+    Exact. A lower bound first: the largest nearest-neighbour distance of ``ceil(sqrt(N))``
+    evenly spaced cells and of as many cells far from those (``O(N^1.5)`` comparisons). When it is 1 (the case Theorem 2
+    needs) the 1-neighbour graph is built by hashing and, if connected, gives the answer.
+    Otherwise Prim's algorithm with a threshold runs from the bound (see the module
+    docstring) in compiled code on bit-packed rows: at most ``N^2 / 2`` comparisons of
+    ``K A / 64`` words, far fewer when many pairs lie within the answer, and ``O(N K A / 64)``
+    memory.
     """
     hs, _ = _check_inputs(hs, 0, "neighborliness")
-    if hs.n_cells == 1:
+    N = hs.n_cells
+    if N == 1:
         return 0
-    if _is_connected(hs.n_cells, *_neighbor_edges(hs, 1)[:2]):
-        return 1
-    return int(_prim_bottleneck(_packed_rows(hs)))
+    planes = np.ascontiguousarray(_packed_rows(hs).transpose(2, 1, 0))  # (W, A, N)
+    low = int(_nearest_neighbour_bound(planes, math.isqrt(N - 1) + 1))
+    if low == 1:
+        if _is_connected(N, *_neighbor_edges(hs, 1)[:2]):
+            return 1
+        low = 2
+    return int(_threshold_prim(planes, low))
 
 
 def cell_distances(hs, pairs):
@@ -315,12 +335,16 @@ def _plan(hs, k, force=False):
 # Compiled kernels
 
 
-@nb.njit(cache=True, inline="always")
-def _popcount(x):
-    x = x - ((x >> np.uint64(1)) & np.uint64(0x5555555555555555))
-    x = (x & np.uint64(0x3333333333333333)) + ((x >> np.uint64(2)) & np.uint64(0x3333333333333333))
-    x = (x + (x >> np.uint64(4))) & np.uint64(0x0F0F0F0F0F0F0F0F)
-    return (x * np.uint64(0x0101010101010101)) >> np.uint64(56)
+@intrinsic
+def _popcount(typingctx, x):
+    """The number of set bits of a uint64, as LLVM's ``ctpop`` (one instruction where the CPU has it)."""
+    if x != types.uint64:
+        return None
+
+    def codegen(context, builder, signature, args):
+        return builder.ctpop(args[0])
+
+    return types.uint64(types.uint64), codegen
 
 
 @nb.njit(cache=True)
@@ -407,25 +431,107 @@ def _pair_distances(rows, i, j):
 
 
 @nb.njit(cache=True)
-def _prim_bottleneck(rows):
-    """The largest edge of a minimum spanning tree of the complete distance graph (Prim)."""
-    N = rows.shape[0]
-    limit = rows.shape[1] * rows.shape[2] * 64
-    best = np.full(N, limit + 1, dtype=np.int64)
-    done = np.zeros(N, dtype=np.bool_)
-    current = 0
-    done[0] = True
-    bottleneck = 0
-    for _ in range(N - 1):
-        nxt = -1
-        for v in range(N):
-            if not done[v]:
-                d = _distance(rows, current, v, best[v] - 1)
-                if d < best[v]:
-                    best[v] = d
-                if nxt < 0 or best[v] < best[nxt]:
-                    nxt = v
-        bottleneck = max(bottleneck, best[nxt])
-        done[nxt] = True
-        current = nxt
-    return bottleneck
+def _scan(planes, cur, m, acc, out):
+    """``out[p] = d(cur, p)`` for the first ``m`` cells of ``planes``.
+
+    ``planes`` of shape (W, A, M) holds the packed rows one word of one action at a time
+    (``_packed_rows`` transposed), ``cur`` of shape (W, A) one cell's row; ``acc`` is
+    uint64 scratch of length ``>= m``. Every loop runs over the cells, so it vectorises.
+    """
+    W, A = cur.shape
+    for p in range(m):
+        out[p] = 0
+    for w in range(W):
+        c = cur[w, 0]
+        for p in range(m):
+            acc[p] = planes[w, 0, p] ^ c
+        for a in range(1, A):
+            c = cur[w, a]
+            for p in range(m):
+                acc[p] |= planes[w, a, p] ^ c
+        for p in range(m):
+            out[p] += np.int64(_popcount(acc[p]))
+
+
+@nb.njit(cache=True)
+def _nearest_neighbour_bound(planes, n):
+    """A lower bound of the bottleneck: the largest nearest-neighbour distance of 2 n cells.
+
+    Every cell joins a spanning tree by an edge at least as long as the distance to its
+    nearest neighbour. The cells are ``n`` evenly spaced ones, then the ``n`` cells farthest
+    from those (the likeliest to be isolated). ``N >= 2`` and ``1 <= n <= N``.
+    """
+    N = planes.shape[2]
+    acc = np.empty(N, dtype=np.uint64)
+    d = np.empty(N, dtype=np.int64)
+    far = np.full(N, planes.shape[0] * 64 + 1, dtype=np.int64)  # distance to the first cells
+    bound = 0
+    for stage in range(2):
+        cells = np.arange(n) * N // n if stage == 0 else np.argsort(-far)[:n]
+        for i in cells:
+            _scan(planes, planes[:, :, i].copy(), N, acc, d)
+            if stage == 0:
+                far = np.minimum(far, d)
+            d[i] = d.max() + 1
+            bound = max(bound, d.min())
+    return bound
+
+
+@nb.njit(cache=True)
+def _swap(planes, best, p, q):
+    for w in range(planes.shape[0]):
+        for a in range(planes.shape[1]):
+            x = planes[w, a, p]
+            planes[w, a, p] = planes[w, a, q]
+            planes[w, a, q] = x
+    b = best[p]
+    best[p] = best[q]
+    best[q] = b
+
+
+@nb.njit(cache=True)
+def _threshold_prim(planes, low):
+    """The bottleneck edge of a minimum spanning tree, given a lower bound ``low`` of it.
+
+    Prim's algorithm with a threshold ``t``, starting at ``low``. The cells are kept in
+    three runs of a copy of ``planes``: ``[0, m)`` outside the tree, ``[m, f)`` in the tree
+    but not yet compared with the outside (the frontier), ``[f, N)`` done. For every cell
+    outside, ``best`` is its distance to the done cells, always above ``t``. A frontier cell
+    is compared with every cell outside: those within ``t`` join the frontier, the others
+    lower their ``best``. With the frontier empty, the tree is a component of the
+    t-neighbour graph, so the nearest cell outside, at distance ``min best``, proves the
+    bottleneck at least that: ``t`` rises to it and the cells at that distance join.
+    Every edge used is within the final ``t``, so the bottleneck is exactly ``t``.
+    """
+    W, A, N = planes.shape
+    rest = planes.copy()
+    best = np.full(N, W * 64 + 1, dtype=np.int64)
+    acc = np.empty(N, dtype=np.uint64)
+    d = np.empty(N, dtype=np.int64)
+    cur = np.empty((W, A), dtype=np.uint64)
+    t = low
+    m, f = N - 1, N  # the last cell starts the tree
+    while m > 0:
+        if f == m:
+            t = max(t, best[:m].min())
+            p = 0
+            while p < m:
+                if best[p] <= t:
+                    m -= 1
+                    _swap(rest, best, p, m)
+                else:
+                    p += 1
+            continue
+        f -= 1
+        cur[:, :] = rest[:, :, f]
+        _scan(rest, cur, m, acc, d)
+        p = 0
+        while p < m:
+            if d[p] <= t:
+                m -= 1
+                _swap(rest, best, p, m)
+                d[p] = d[m]
+            else:
+                best[p] = min(best[p], d[p])
+                p += 1
+    return t
