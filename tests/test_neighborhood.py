@@ -6,10 +6,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from gbs_theory import domains
 from gbs_theory.domains.chain import chain_world
 from gbs_theory.errors import InvalidInputError
 from gbs_theory.hypotheses import HypothesisSpace
-from gbs_theory.neighborhood import cell_distances, is_k_neighborly, neighbor_graph, neighborliness
+from gbs_theory.neighborhood import (_nearest_neighbour_bound, _packed_rows, _threshold_prim, cell_distances,
+                                     is_k_neighborly, neighbor_graph, neighborliness)
 
 from .strategies import hypothesis_spaces
 
@@ -28,6 +30,14 @@ def naive_graph(hs, k):
     for i, j in zip(*np.nonzero(np.triu(d <= k, 1))):
         g.add_edge(int(i), int(j), distance=int(d[i, j]))
     return g
+
+
+def naive_neighborliness(hs):
+    """Definition 2 read literally: the smallest k whose k-neighbour graph is connected."""
+    k = 0
+    while not nx.is_connected(naive_graph(hs, k)):
+        k += 1
+    return k
 
 
 def edge_set(g):
@@ -115,6 +125,137 @@ def test_single_cell():
     assert is_k_neighborly(hs, 0)
     g = neighbor_graph(hs, 1)
     assert list(g.nodes) == [0] and g.number_of_edges() == 0
+
+
+# ---------------------------------------------------------------------------------------
+# The neighborliness against the definition
+
+
+def space_from_codes(codes, n_actions):
+    """A space from ``codes[k][x]``, the optimal set of hypothesis k in state x as a bit mask over the actions."""
+    codes = np.asarray(codes, dtype=np.int64)
+    return HypothesisSpace.from_optimal_sets((codes[:, :, None] >> np.arange(n_actions)) & 1 == 1)
+
+
+@st.composite
+def clustered_spaces(draw, max_hypotheses=10, max_clusters=4, max_cluster_size=12):
+    """States in clusters, each a copy of its cluster's centre with at most two hypotheses changed.
+
+    Centres drawn apart keep the space disconnected until k is large; few hypotheses and
+    actions give many equal distances; equal states merge, down to a single cell.
+    """
+    K = draw(st.integers(1, max_hypotheses))
+    A = draw(st.integers(2, 3))
+    code = st.integers(1, 2 ** A - 1)
+    centres = draw(st.lists(st.lists(code, min_size=K, max_size=K), min_size=1, max_size=max_clusters))
+    states = []
+    for centre in centres:
+        for changes in draw(st.lists(st.lists(st.tuples(st.integers(0, K - 1), code), max_size=2), min_size=1,
+                                     max_size=max_cluster_size)):
+            row = list(centre)
+            for h, c in changes:
+                row[h] = c
+            states.append(row)
+    return space_from_codes(np.array(states).T, A)
+
+
+@given(clustered_spaces())
+def test_neighborliness_equals_the_definition_on_clustered_cells(hs):
+    assert neighborliness(hs) == naive_neighborliness(hs)
+
+
+@given(small_spaces)
+def test_neighborliness_equals_the_definition_on_random_tables(hs):
+    assert neighborliness(hs) == naive_neighborliness(hs)
+
+
+@given(st.integers(1, 12).flatmap(lambda K: st.lists(st.lists(st.integers(1, 7), min_size=K, max_size=K),
+                                                       min_size=2, max_size=2, unique_by=tuple)))
+def test_two_cells_are_as_neighborly_as_their_distance(states):
+    hs = space_from_codes(np.array(states).T, 3)
+    assert hs.n_cells == 2
+    # Hypotheses with the same pair of sets are one hypothesis of the space.
+    d = len({(a, b) for a, b in zip(*states) if a != b})
+    assert neighborliness(hs) == d == cell_distances(hs, [[0, 1]])[0]
+
+
+@st.composite
+def threshold_lines(draw, max_states=60):
+    """Hypotheses ``(theta, a, b)`` on a line of states: action a before theta, action b from theta on.
+
+    Cells i < j differ exactly on the hypotheses whose boundary lies between them, so the
+    spanning tree is the line and the neighborliness is the largest number of hypotheses
+    sharing one boundary.
+    """
+    X = draw(st.integers(2, max_states))
+    hyps = draw(st.lists(st.tuples(st.integers(1, X - 1), st.integers(0, 2), st.integers(1, 2)), min_size=1,
+                         max_size=3 * X, unique=True))
+    x = np.arange(X)
+    codes = [np.where(x < theta, 1 << a, 1 << ((a + shift) % 3)) for theta, a, shift in hyps]
+    boundaries = [theta for theta, _, _ in hyps]
+    return space_from_codes(codes, 3), max(boundaries.count(theta) for theta in set(boundaries))
+
+
+@given(threshold_lines())
+def test_neighborliness_of_threshold_lines_is_the_largest_shared_boundary(case):
+    hs, expected = case
+    assert neighborliness(hs) == expected
+
+
+@given(clustered_spaces(max_cluster_size=6))
+def test_threshold_prim_is_exact_from_every_lower_bound(hs):
+    """The threshold scan returns the bottleneck from any proven lower bound, 0 included."""
+    answer = naive_neighborliness(hs)
+    if hs.n_cells == 1:
+        return
+    planes = np.ascontiguousarray(_packed_rows(hs).transpose(2, 1, 0))
+    assert [_threshold_prim(planes, low) for low in range(answer + 1)] == [answer] * (answer + 1)
+    d = naive_distances(hs) + np.eye(hs.n_cells, dtype=np.int64) * (hs.n_hypotheses + 1)
+    for n in range(1, hs.n_cells + 1):
+        bound = _nearest_neighbour_bound(planes, n)
+        assert bound <= answer
+        assert bound in d.min(axis=1)
+
+
+def two_chains(n, gap):
+    """Two chains of ``n`` cells at distance 1 inside, joined by one boundary that ``gap`` hypotheses share.
+
+    Every cell has a 1-neighbour, yet the 1-neighbour graph is disconnected when ``gap > 1``.
+    """
+    x = np.arange(2 * n)
+    codes = [np.where(x < theta, 1, 2) for theta in range(1, 2 * n) if theta != n]
+    codes += [np.where(x < n, 1 << a, 1 << ((a + 1) % 3)) for a in range(gap)]
+    return space_from_codes(codes, 3)
+
+
+@pytest.mark.parametrize("gap", [1, 2, 3])
+def test_isolated_boundary_between_one_neighborly_chains(gap):
+    hs = two_chains(40, gap)
+    assert hs.n_cells == 80
+    assert neighborliness(hs) == gap == naive_neighborliness(hs)
+    assert is_k_neighborly(hs, gap) and not is_k_neighborly(hs, gap - 1)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_neighborliness_of_lookalike_cells(seed):
+    hs = lookalike_space(seed)
+    assert neighborliness(hs) == naive_neighborliness(hs)
+
+
+# The values of the O(N^2) Prim scan this module used before (rng=0).
+DOMAIN_NEIGHBORLINESS = [
+    pytest.param("chain", 1, id="chain"),
+    pytest.param("random", 366, id="random"),
+    pytest.param("trap", 244, id="trap"),
+    pytest.param("puddle", 237, id="puddle"),
+    pytest.param("driver", 438, id="driver", marks=pytest.mark.slow),
+]
+
+
+@pytest.mark.parametrize("name, expected", DOMAIN_NEIGHBORLINESS)
+def test_domain_neighborliness_equals_the_quadratic_scan(name, expected):
+    hs = domains.get_domain(name)(rng=0).hypotheses
+    assert neighborliness(hs) == expected
 
 
 CHAIN = chain_world(5, true_boundary=2).hypotheses
