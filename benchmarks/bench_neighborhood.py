@@ -33,9 +33,14 @@ import numba as nb
 import numpy as np
 
 from gbs_theory.hypotheses import HypothesisSpace
-from gbs_theory.neighborhood import (_coordinate_hashes, _is_connected, _neighbor_edges, _packed_rows, neighbor_graph,
-                                     neighborliness)
-
+from gbs_theory.neighborhood import (
+    _coordinate_hashes,
+    _is_connected,
+    _neighbor_edges,
+    _packed_rows,
+    neighbor_graph,
+    neighborliness,
+)
 
 # ---------------------------------------------------------------------------------------
 # The baseline: the neighborliness as computed before the threshold scan
@@ -78,9 +83,7 @@ def _prim_bottleneck(rows):
         nxt = -1
         for v in range(N):
             if not done[v]:
-                d = _distance_upto(rows, current, v, best[v] - 1)
-                if d < best[v]:
-                    best[v] = d
+                best[v] = min(best[v], _distance_upto(rows, current, v, best[v] - 1))
                 if nxt < 0 or best[v] < best[nxt]:
                     nxt = v
         bottleneck = max(bottleneck, best[nxt])
@@ -215,16 +218,16 @@ def bench_neighborliness(hs, repeats):
 
 
 def bench_graphs(name, hs, args, rng):
-    N, K = hs.n_cells, hs.n_hypotheses
+    N = hs.n_cells
     rows = np.sort(rng.choice(N, size=min(args.sample, N), replace=False))
     cells = np.sort(rng.choice(N, size=min(args.packed_sample, N), replace=False))
     subspace = HypothesisSpace.from_optimal_sets(hs.optimal_sets()[:, cells, :])
     for k in (1, 2):
-        graph, t_fast, c_fast, peak = timed(lambda: neighbor_graph(hs, k))
-        _, t_scan, c_scan, _ = timed(lambda: all_pairs_scan(hs, k, rows))
+        graph, t_fast, c_fast, peak = timed(lambda k=k: neighbor_graph(hs, k))
+        _, t_scan, c_scan, _ = timed(lambda k=k: all_pairs_scan(hs, k, rows))
         # Row i of the scan compares N - 1 - i pairs; scale by the pairs actually compared.
         scale = (N * (N - 1) / 2) / float(np.sum(N - 1 - rows))
-        _, t_packed, c_packed, _ = timed(lambda: neighbor_graph(subspace, k, method="all_pairs"))
+        _, t_packed, c_packed, _ = timed(lambda k=k: neighbor_graph(subspace, k, method="all_pairs"))
         packed_scale = (N / subspace.n_cells) ** 2
         print(f"k = {k}: hashing wall {t_fast:5.2f} s, CPU {c_fast:5.2f} s (peak {peak / 2**20:4.0f} MiB "
               f"traced), {graph.number_of_edges()} edges; plain {k + 1}-block hashing would verify "

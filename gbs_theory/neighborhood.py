@@ -161,12 +161,13 @@ def neighborliness(hs):
     Notes
     -----
     Exact. A lower bound first: the largest nearest-neighbour distance of ``ceil(sqrt(N))``
-    evenly spaced cells and of as many cells far from those (``O(N^1.5)`` comparisons). When it is 1 (the case Theorem 2
-    needs) the 1-neighbour graph is built by hashing and, if connected, gives the answer.
-    Otherwise Prim's algorithm with a threshold runs from the bound (see the module
-    docstring) in compiled code on bit-packed rows: at most ``N^2 / 2`` comparisons of
-    ``K A / 64`` words, far fewer when many pairs lie within the answer, and ``O(N K A / 64)``
-    memory.
+    evenly spaced cells and of as many cells far from those (``O(N^1.5)`` comparisons).
+    When it is 1 (the case Theorem 2 needs) the 1-neighbour graph is built by hashing and,
+    if connected, gives the answer. Otherwise Prim's algorithm with a threshold runs from
+    the bound (see the module docstring) in compiled code on bit-packed rows: at most
+    ``N^2 / 2`` comparisons of ``K A / 64`` words, far fewer when many pairs lie within the
+    answer, and ``O(N K A / 64)`` memory. The driver domain (N = 16,875, K = 500, answer
+    438) takes about 0.3 s of CPU instead of 8 s for Prim's algorithm on all pairs.
     """
     hs, _ = _check_inputs(hs, 0, "neighborliness")
     N = hs.n_cells

@@ -10,8 +10,15 @@ from gbs_theory import domains
 from gbs_theory.domains.chain import chain_world
 from gbs_theory.errors import InvalidInputError
 from gbs_theory.hypotheses import HypothesisSpace
-from gbs_theory.neighborhood import (_nearest_neighbour_bound, _packed_rows, _threshold_prim, cell_distances,
-                                     is_k_neighborly, neighbor_graph, neighborliness)
+from gbs_theory.neighborhood import (
+    _nearest_neighbour_bound,
+    _packed_rows,
+    _threshold_prim,
+    cell_distances,
+    is_k_neighborly,
+    neighbor_graph,
+    neighborliness,
+)
 
 from .strategies import hypothesis_spaces
 
