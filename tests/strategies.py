@@ -80,14 +80,17 @@ def sign_tables(draw, max_hypotheses=6, max_states=6, max_actions=4, min_actions
 
 
 @st.composite
-def one_neighborly_sign_tables(draw, max_hypotheses=5, max_states=7, max_actions=3, assumption1=True):
+def one_neighborly_sign_tables(draw, max_hypotheses=5, max_states=7, max_actions=3, assumption1=True,
+                               keep_fraction=0.0):
     """A sign table whose states form a tree of 1-neighbours, so its space is 1-neighborly (Definition 2).
 
     State 0 draws a set for every hypothesis; every later state copies a parent state and
     changes the set of exactly one hypothesis, so each tree edge joins cells at distance 1.
     Every hypothesis is changed on some edge (hence ``X >= K + 1``): with ``assumption1``
-    no hypothesis then keeps one action in every cell, so ``c* < 1`` (claim 9). The draw is
-    structure (parents, changed hypotheses, sets), so failures shrink.
+    no hypothesis then keeps one action in every cell, so ``c* < 1`` (claim 9). With
+    probability about ``keep_fraction`` the first edges skip one hypothesis instead, which
+    then keeps its state-0 action everywhere unless a later edge changes it (``c* = 1``).
+    The draw is structure (parents, changed hypotheses, sets), so failures shrink.
     """
     K = draw(st.integers(1, max_hypotheses))
     X = draw(st.integers(K + 1, max(K + 1, max_states)))
@@ -96,8 +99,10 @@ def one_neighborly_sign_tables(draw, max_hypotheses=5, max_states=7, max_actions
     codes = [1 << a for a in range(A)] if assumption1 else list(range(1, 2**A))
     rows = np.zeros((X, K), dtype=np.int64)
     rows[0] = draw(hnp.arrays(np.int64, (K,), elements=st.sampled_from(codes)))
-    changed = draw(st.permutations(range(K))) + draw(st.lists(st.integers(0, K - 1), min_size=X - 1 - K,
-                                                                  max_size=X - 1 - K))
+    order = draw(st.permutations(range(K)))
+    if keep_fraction and draw(st.integers(1, round(1 / keep_fraction))) == 1:
+        order = order[:-1]
+    changed = order + draw(st.lists(st.integers(0, K - 1), min_size=X - 1 - len(order), max_size=X - 1 - len(order)))
     for x, k in enumerate(changed, start=1):
         rows[x] = rows[draw(st.integers(0, x - 1))]
         others = [c for c in codes if c != rows[x, k]]
@@ -138,7 +143,7 @@ def hypothesis_spaces(draw, uniform_prior=False, tables=None, **table_kwargs):
     return HypothesisSpace.from_signs(signs, prior)
 
 
-__all__ += ["one_neighborly_sign_tables", "pm_one_matrices"]
+__all__ += ["pm_one_matrices"]
 
 
 def pm_one_matrices(max_rows=9, max_cols=9, min_side=1):
@@ -150,34 +155,3 @@ def pm_one_matrices(max_rows=9, max_cols=9, min_side=1):
     shapes = st.tuples(st.integers(min_side, max_rows), st.integers(min_side, max_cols))
     return shapes.flatmap(lambda shape: hnp.arrays(np.int8, shape, elements=st.sampled_from([-1, 1]),
                                                    fill=st.nothing()))
-
-
-@st.composite
-def one_neighborly_sign_tables(draw, max_hypotheses=6, max_cells=9, max_actions=3, keep_fraction=0.125):
-    """A +-1 table signs[k, x, a] (Assumption 1) whose states form a tree of 1-neighbours.
-
-    State 0 gets one optimal action per hypothesis; every later state ``j`` copies a
-    parent ``j' < j`` and changes the action of one hypothesis, so ``j`` and ``j'`` are
-    1-neighbours and the space is 1-neighborly (merging equal states into cells keeps the
-    tree connected). There are at least ``min(K, max_cells - 1)`` edges, and the first ones
-    change the hypotheses in a drawn order, so every hypothesis changes somewhere and no
-    action is optimal for it everywhere (c* < 1) when ``max_cells > K``; with probability
-    ``keep_fraction`` one hypothesis is left unchanged instead (it keeps its state-0 action
-    everywhere, c* = 1).
-    """
-    K = draw(st.integers(1, max_hypotheses))
-    X = draw(st.integers(min(K + 1, max_cells), max_cells))
-    A = draw(st.integers(2, max_actions))
-    order = draw(st.permutations(range(K)))
-    if draw(st.integers(1, round(1 / keep_fraction))) == 1:
-        order = order[:-1]
-    best = np.zeros((X, K), dtype=np.int64)
-    best[0] = draw(hnp.arrays(np.int64, (K,), elements=st.integers(0, A - 1)))
-    for j in range(1, X):
-        parent = draw(st.integers(0, j - 1))
-        k = order[j - 1] if j - 1 < len(order) else draw(st.integers(0, K - 1))
-        best[j] = best[parent]
-        best[j, k] = (best[parent, k] + draw(st.integers(1, A - 1))) % A
-    signs = -np.ones((K, X, A), dtype=np.int8)
-    np.put_along_axis(signs, best.T[:, :, None], np.int8(1), axis=2)
-    return signs

@@ -115,7 +115,7 @@ def test_exact_certificate(G):
     assert float(sol.exact_upper) == pytest.approx(sol.upper, abs=1e-12)
 
 
-@given(one_neighborly_sign_tables(max_hypotheses=6, max_cells=9, max_actions=3))
+@given(one_neighborly_sign_tables(max_hypotheses=6, max_states=9, max_actions=3, keep_fraction=0.125))
 def test_one_neighborly_with_c_star_below_one_bounds_the_size_of_h(signs):
     # Claim 9: a spanning tree of the 1-neighbour graph has N - 1 edges, each charged to
     # one hypothesis, and c* < 1 forces every hypothesis to change somewhere. The tables

@@ -392,8 +392,8 @@ def test_figure3_times_every_learner_on_every_size(tmp_path):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"problem": "nowhere"}, "The 'problem' parameter of build_report must be a Problem or a domain name among"),
-    ({"problem": 3}, "The 'problem' parameter of build_report must be a Problem or a domain name among"),
+    ({"problem": "nowhere"}, "The 'problem' parameter of build_report must be a Problem, a domain name among"),
+    ({"problem": 3}, "The 'problem' parameter of build_report must be a Problem, a domain name among"),
     ({"n_trials": 0}, "The 'n_trials' parameter of build_report must satisfy 1 <= n_trials; got 0 instead."),
     ({"n_steps": 2.5}, "The 'n_steps' parameter of build_report must be a integer; got 2.5 instead."),
     ({"seed": -1}, "The 'seed' parameter of build_report must satisfy 0 <= seed; got -1 instead."),
@@ -440,8 +440,9 @@ def test_build_report_accepts_a_problem_built_in_python(tmp_path):
     # A 3-state chain, two actions (left, right), the expert's reward at the right end.
     mdp = FiniteMDP.from_next_state(np.array([[0, 1], [0, 2], [1, 2]]), gamma=0.9)
     rewards = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.2]])
-    problem = make_problem("tiny chain", mdp, rewards, np.full(3, 1 / 3), 0,
-                           NoiseModel.per_action(beta_star=0.1, n_actions=2), "Three states, reward at one end.")
+    problem = make_problem("tiny chain", mdp, rewards, prior=np.full(3, 1 / 3), true_reward_index=0,
+                           noise=NoiseModel.per_action(beta_star=0.1, n_actions=2),
+                           description="Three states, reward at one end.")
     result = build_report(problem, tmp_path / "tiny", n_trials=5, n_steps=4, verdict_budget=0,
                           cache_dir=tmp_path / "cache", progress=False)
     md = result.markdown.read_text()
@@ -456,8 +457,9 @@ def test_build_report_accepts_a_problem_built_in_python(tmp_path):
                          cache_dir=tmp_path / "cache", progress=False)
     stages = {s["stage"]: s["cache"] for s in json.loads(again.metadata.read_text())["stages"]}
     assert stages["structure"] == stages["runs"] == "read back"
-    other = make_problem("tiny chain", mdp, rewards, np.full(3, 1 / 3), 1,
-                         NoiseModel.per_action(beta_star=0.1, n_actions=2), "Three states, reward at one end.")
+    other = make_problem("tiny chain", mdp, rewards, prior=np.full(3, 1 / 3), true_reward_index=1,
+                         noise=NoiseModel.per_action(beta_star=0.1, n_actions=2),
+                         description="Three states, reward at one end.")
     assert problem_fingerprint(other) != problem_fingerprint(problem)
     assert problem_fingerprint(chain_world(4, rng=0)) == problem_fingerprint(chain_world(4, rng=0))
 

@@ -284,8 +284,6 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
                       or not (problem in DOMAINS or problem.startswith(GYMNASIUM_PREFIX))):
         fail("problem", owner, f"be a Problem, a domain name among {sorted(DOMAINS)} or "
                                f"'{GYMNASIUM_PREFIX}<environment id>'", repr(problem))
-    if not built:
-        get_domain(problem)  # a Gymnasium id is checked (and gymnasium's presence) before any computation
     if built and domain_params:
         fail("domain_params", owner, "be empty when a Problem is given (they are a domain constructor's "
                                      "arguments)", repr(domain_params))
@@ -307,6 +305,8 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
     out = writable_folder(out if out is not None else _slug(name), "out", owner)
     cache = Cache(cache_dir, enabled=use_cache)
     writable_folder(cache.root, "cache_dir", owner)
+    if not built and name.startswith(GYMNASIUM_PREFIX):
+        get_domain(name)  # the environment id and gymnasium's presence, before any computation
 
     stage_names = ["problem", "structure", "bounds", "verdicts", "runs", "figures", "pages"]
     stages = _Stages(stage_names, cache, progress)
