@@ -11,7 +11,9 @@ witnesses) and ``metadata.json``. The problem is a domain name or a
 Stages: the problem (MDP, rewards, hypothesis space); its structure (neighbour graph,
 neighborliness, coherence ``c*``); the bounds (``epsilon``, ``lambda``, Theorem 2,
 Corollary 1, the conditions of every statement); the verdicts of ``proofs_check`` on
-those statements; the Monte-Carlo runs; the figures; the pages. A warning the library
+those statements; the Monte-Carlo runs; the certified worst one-step rate of each learner's
+query rule (:func:`gbs_theory.worst_step.worst_step`, where the space is within
+:data:`WORST_STEP_LIMITS`); the figures; the pages. A warning the library
 issues is shown in the section it concerns. Every argument and both folders (output and
 cache) are checked before the first stage, so a mistake costs no computation.
 
@@ -41,12 +43,14 @@ from .. import bounds as bounds_module
 from .._validation import check_scalar, fail
 from ..coherence import coherence
 from ..conditions import conditions
+from ..errors import InvalidInputError, SolverError
 from ..domains import DOMAINS, GYMNASIUM_PREFIX, get_domain
 from ..experiment import run_experiment
 from ..neighborhood import neighbor_graph, neighborliness
 from ..noise import NoiseModel
 from ..problem import Problem
 from ..strategies import GBS, IQBC, RandomQueries
+from ..worst_step import rule_of, worst_step
 from . import sections
 from .cache import Cache
 from .document import Paragraph, Section, fmt
@@ -54,6 +58,7 @@ from .figures import (
     curves_figure,
     error_bound_figure,
     neighbor_graph_figure,
+    odds_figure,
     write_figure,
 )
 from .folders import writable_folder
@@ -62,7 +67,8 @@ from .progress import in_terminal, progress_bar
 from .render import to_html, to_markdown
 from .sections import statement_verdict
 
-__all__ = ["build_report", "ReportResult", "REPORT_BETA_HAT", "DEFAULT_VERDICT_BUDGET", "VERDICT_IDS"]
+__all__ = ["build_report", "ReportResult", "CertifiedRate", "REPORT_BETA_HAT", "DEFAULT_VERDICT_BUDGET",
+           "VERDICT_IDS", "WORST_STEP_LIMITS", "empirical_decay"]
 
 REPORT_BETA_HAT = {"chain": 0.25}
 """The learner's ``betahat`` of each domain's default report when it differs from the domain's own noise."""
@@ -76,6 +82,15 @@ VERDICT_IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "eq9",
 
 GRAPH_MAX_CELLS = 80
 """Largest number of cells for which the 1-neighbour graph is drawn (beyond it, nobody can read it)."""
+
+WORST_STEP_LIMITS = {"alg2": 2048, "iqbc_literal": 2048, "alg1_printed": 1024, "alg1_repaired": 1024}
+"""Largest ``N * K`` (cells times hypotheses) for which the report certifies each rule's worst one-step rate.
+
+Keyed by :func:`gbs_theory.worst_step.rule_of`'s rule name. The chain of 32 states
+(``N * K = 32 * 31 = 992``) is within every limit: about 2 s for Algorithm 2, 30 s for
+Algorithm 1 as printed and 70 s repaired, on one loaded core; the MILPs grow faster than
+``N * K``, so beyond these limits a first report would take minutes per learner.
+"""
 
 EXACT_LABEL = "GBS-IRL v1, exact model (betahat = beta*)"
 ERROR_TITLE = "Theorem 2 against the empirical error"
@@ -199,6 +214,34 @@ def _report_noise(problem, beta_hat):
                                  n_actions=noise.n_actions)
 
 
+@dataclasses.dataclass(frozen=True)
+class CertifiedRate:
+    """The certified worst one-step rate of one learner's query rule, or why the report has none.
+
+    Attributes
+    ----------
+    rule : str or None
+        The rule :func:`gbs_theory.worst_step.rule_of` reads in the learner, None when it
+        reads none.
+    result : WorstStep or None
+        :func:`gbs_theory.worst_step.worst_step`'s answer, when computed.
+    note : str
+        Why there is no result (the rule's reason, the size limit, a solver failure); empty
+        when there is one.
+    """
+
+    rule: object
+    result: object = None
+    note: str = ""
+
+    @property
+    def value(self):
+        """The infimum of the one-step rate (a Fraction): the limit value when not attained, else ``rate``."""
+        if self.result is None:
+            return None
+        return self.result.rate if self.result.limit_rate is None else self.result.limit_rate
+
+
 def _check_beta_hat(beta_hat, problem, owner):
     """``beta_hat`` must leave ``gammahat = 1 - (m - 1) betahat >= 0`` in the per-action model (eq. 6)."""
     m = problem.noise.n_actions
@@ -308,7 +351,7 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
     cache = Cache(cache_dir, enabled=use_cache)
     writable_folder(cache.root, "cache_dir", owner)
 
-    stage_names = ["problem", "structure", "bounds", "verdicts", "runs", "figures", "pages"]
+    stage_names = ["problem", "structure", "bounds", "verdicts", "runs", "rates", "figures", "pages"]
     stages = _Stages(stage_names, cache, progress)
     if built:
         key = {"problem": problem_fingerprint(problem), "seed": seed}
@@ -331,10 +374,12 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
         verdicts = stages.run("verdicts", lambda: _verdicts(cache, seed, verdict_budget))
         runs = stages.run("runs", lambda: _runs(problem, noise, structure["coherence"], cache, key, n_trials, n_steps,
                                                 in_terminal(progress)))
+        rates = stages.run("rates", lambda: _certified_rates(problem, noise, structure["coherence"], cache, key))
         body += stages.run("figures", lambda: [
             *_structure_sections(problem, structure, out, figures), *bound_sections,
             _verdicts_section(verdicts, verdict_budget, seed, out),
-            *_runs_sections(problem, bounds, runs, n_trials, n_steps, out, figures)])
+            *_runs_sections(problem, bounds, runs, n_trials, n_steps, out, figures),
+            _rates_section(problem, bounds, runs, rates, out, figures)])
         metadata = run_metadata(command or f"gbs-theory report --domain {name}", {
             **source, "seed": seed, "n_trials": n_trials, "n_steps": n_steps, "use_cache": use_cache,
             "cache_dir": str(cache.root), "delta": delta, "verdict_budget": verdict_budget,
@@ -452,6 +497,12 @@ def _learners(coherence_outcome):
             "GBS-IRL v2": GBS(version=2), "IQBC": IQBC(), "random sampling": RandomQueries()}
 
 
+def _noise_params(noise):
+    """The noise model as a JSON-able dict (part of the cache keys of the stages that depend on it)."""
+    return {f: np.asarray(getattr(noise, f)).tolist() for f in ("model", "gamma_star", "beta_star", "gamma_hat",
+                                                                "beta_hat")}
+
+
 def _runs(problem, noise, coherence_outcome, cache, key, n_trials, n_steps, progress):
     """Monte-Carlo runs of every learner (and of GBS v1 under the exact model), summarised and cached.
 
@@ -460,8 +511,7 @@ def _runs(problem, noise, coherence_outcome, cache, key, n_trials, n_steps, prog
     """
     learners = _learners(coherence_outcome)
     params = {**key, "n_trials": n_trials, "n_steps": n_steps, "learners": list(learners),
-              "noise": {f: np.asarray(getattr(noise, f)).tolist()
-                        for f in ("model", "gamma_star", "beta_star", "gamma_hat", "beta_hat")}}
+              "noise": _noise_params(noise)}
 
     def run():
         folder = cache.directory("runs", params)
@@ -529,3 +579,109 @@ def _error_table(report_bound, curve, runs):
         table.update({"t": s.steps, label: s.error_rate, f"{label} lo": s.error_low, f"{label} hi": s.error_high})
         empirical.append(label)
     return table, empirical, drawn
+
+
+def _certified_rates(problem, noise, coherence_outcome, cache, key):
+    """Each learner's :class:`CertifiedRate` under the report's noise, each computed result cached.
+
+    Computed where ``N * K`` is within the rule's :data:`WORST_STEP_LIMITS`; a learner whose
+    rule :func:`~gbs_theory.worst_step.rule_of` cannot express gets its reason instead.
+    """
+    hs = problem.hypotheses
+    n, k = hs.n_cells, hs.n_hypotheses
+    rates = {}
+    for label, strategy in _learners(coherence_outcome).items():
+        try:
+            rule = rule_of(hs, strategy)[0]
+        except InvalidInputError as error:
+            rates[label] = CertifiedRate(rule=None, note=f"no exact rule: {error}")
+            continue
+        if n * k > WORST_STEP_LIMITS[rule]:
+            rates[label] = CertifiedRate(rule=rule, note=(
+                f"not computed: N = {n}, K = {k} exceeds the limit N * K <= {WORST_STEP_LIMITS[rule]} for {rule} "
+                f"(N * K = {n * k}; WORST_STEP_LIMITS)"))
+            continue
+
+        def compute(strategy=strategy, rule=rule):
+            try:
+                return CertifiedRate(rule=rule, result=worst_step(hs, noise, problem.true_hypothesis, strategy))
+            except SolverError as error:
+                return CertifiedRate(rule=rule, note=f"not certified: {error}")
+
+        rates[label] = cache.get_or_compute("worst_step", {**key, "learner": label, "noise": _noise_params(noise)},
+                                            compute)
+    return rates
+
+
+def empirical_decay(summary):
+    """The mean per-step decay of ``E[C_t]`` over the run: ``1 - (E[C_T] / C_0)^(1/T)``.
+
+    ``T`` is the last step where ``E[C_T]`` is finite and positive (the odds overflow to
+    ``inf``, or reach 0, in extreme runs). If every step satisfied
+    ``E[C_{t+1}] <= (1 - r) E[C_t]``, this would be at least ``r``.
+
+    Returns
+    -------
+    (float, int) or None
+        The decay and ``T``; None when no step ``T >= 1`` qualifies.
+    """
+    odds = np.asarray(summary.odds_mean, float)
+    usable = np.flatnonzero(np.isfinite(odds) & (odds > 0))
+    last = usable[-1] if usable.size else 0
+    if last < 1 or not (np.isfinite(odds[0]) and odds[0] > 0):
+        return None
+    return float(-np.expm1(np.log(odds[last] / odds[0]) / last)), int(last)
+
+
+def _fraction(x):
+    return None if x is None else f"{x.numerator}/{x.denominator}"
+
+
+def _rate_record(entry):
+    """One learner's certified rate as JSON: every rate and belief as an exact fraction ``"p/q"``."""
+    record = {"rule": entry.rule, "note": entry.note}
+    r = entry.result
+    if r is not None:
+        query = list(r.query) if isinstance(r.query, tuple) else r.query
+        record.update({
+            "certified_rate": _fraction(entry.value), "certified_rate_float": float(entry.value),
+            "witness_rate": _fraction(r.rate), "lower": r.lower, "gap": r.gap,
+            "witness_belief": [_fraction(p) for p in r.belief], "witness_query": query,
+            "limit_rate": _fraction(r.limit_rate),
+            "limit_belief": None if r.limit_belief is None else [_fraction(p) for p in r.limit_belief],
+            "status": r.status, "n_milps": r.n_milps, "seconds": r.seconds})
+    return record
+
+
+def _rates_section(problem, bounds, runs, rates, out, figures):
+    """The rates section: lambda, the certified rates and the empirical decay; the E[C_t] figure; rates.json."""
+    summaries = runs.value["summaries"]
+    steps = summaries[next(iter(rates))].steps
+    report = bounds["report"].value["conditions"]
+    decays = {label: empirical_decay(summaries[label]) for label in rates}
+    table = {"t": steps}
+    drawn = {}
+    for label in rates:
+        table[label] = summaries[label].odds_mean
+    c0 = float(summaries[next(iter(rates))].odds_mean[0])
+    for label, entry in rates.items():
+        if entry.value is not None and entry.value > 0:
+            drawn[label] = f"bound C_0(1 - rate)^t, rate {fmt(float(entry.value))} ({label})"
+            table[drawn[label]] = c0 * (1 - float(entry.value)) ** np.asarray(steps, float)
+    fig = odds_figure(table, list(rates), drawn, title=f"{problem.name}: E[C_t] and the certified bounds")
+    figures["odds"] = fig
+    figure = write_figure(fig, out, "odds",
+                          f"Empirical E[C_t] = mean over {summaries[next(iter(rates))].n_trials} trials of "
+                          "(1 - p_t(h*))/p_t(h*), log scale, per learner; dashed, in the learner's colour, the "
+                          "bound C_0(1 - rate)^t of its certified worst one-step rate, for the learners whose "
+                          "rate is positive.", table)
+    data_file = "data/rates.json"
+    (out / data_file).write_text(json.dumps({
+        "lambda_theorem2": float(report.lambda_theorem2), "c0": c0,
+        "limits_n_times_k": WORST_STEP_LIMITS, "n_cells": problem.hypotheses.n_cells,
+        "n_hypotheses": problem.hypotheses.n_hypotheses,
+        "learners": {label: {**_rate_record(entry),
+                             "empirical_decay": None if decays[label] is None else decays[label][0],
+                             "empirical_decay_last_step": None if decays[label] is None else decays[label][1]}
+                     for label, entry in rates.items()}}, indent=1))
+    return sections.rates_section(bounds["report"], rates, decays, figure, data_file, EXACT_LABEL)

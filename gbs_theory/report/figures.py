@@ -19,7 +19,7 @@ from matplotlib.lines import Line2D
 from .document import Figure
 
 __all__ = ["write_figure", "write_table", "read_table", "curves_figure", "error_bound_figure",
-           "neighbor_graph_figure", "times_figure"]
+           "neighbor_graph_figure", "times_figure", "odds_figure"]
 
 _DPI = 110
 
@@ -187,6 +187,36 @@ def error_bound_figure(table, empirical, bounds, *, floor, title=""):
         handles.append(Line2D([], [], ls=":", marker="v", color="grey"))
         labels.append("where 0 observed: 95% upper bound")
     ax.legend(handles, labels, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return fig
+
+
+def odds_figure(table, learners, bounds, *, title=""):
+    """Empirical ``E[C_t]`` of each learner on a log scale, each with its bound in its own colour, dashed.
+
+    Values that a log scale cannot show (0, ``inf`` where the odds overflowed) leave gaps;
+    the table keeps them as they are.
+
+    Parameters
+    ----------
+    table : dict of 1-D arrays
+        Column ``"t"``, one column per label of ``learners`` and one per value of ``bounds``.
+    learners : sequence of str
+    bounds : dict
+        Learner label to the column of its bound ``C_0 (1 - rate)^t`` (learners without one
+        are absent).
+    """
+    fig, (ax,) = _axes(width=9.0, height=4.8)
+    t = np.asarray(table["t"])
+    for s in learners:
+        (line,) = ax.plot(t, table[s], lw=1.5, label=s)
+        if s in bounds:
+            ax.plot(t, table[bounds[s]], "--", color=line.get_color(), lw=1.4, label=bounds[s])
+    ax.set_yscale("log", nonpositive="clip")
+    ax.set_xlabel("t (queries)")
+    ax.set_ylabel("E[C_t], C_t = (1 - p_t(h*)) / p_t(h*)")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 

@@ -14,7 +14,7 @@ import numpy as np
 from .document import Paragraph, Section, Table, fmt
 
 __all__ = ["problem_section", "structure_section", "conditions_section", "bounds_section", "verdicts_section",
-           "error_section", "learning_section", "summary_text", "metadata_section", "noise_rows", "warning_blocks",
+           "error_section", "learning_section", "rates_section", "RATES_TITLE", "summary_text", "metadata_section", "noise_rows", "warning_blocks",
            "report_steps", "statement_verdict", "first_sentence", "VERDICT_MEANINGS"]
 
 
@@ -284,6 +284,62 @@ def learning_section(title, summaries, figure_blocks, n_steps):
                   caption="Accuracy: states where the learner's greedy policy is optimal for r*; value loss: "
                           "mean over states of V*(x) - V^pi(x) under r*.")
     return Section("learning", title, (table, *figure_blocks))
+
+
+RATES_TITLE = "Rates: Theorem 2's lambda, the certified worst one-step rate, the empirical decay of E[C_t]"
+
+RULE_NAMES = {"alg1_printed": "Algorithm 1, W > c_t", "alg1_repaired": "Algorithm 1, W > c*",
+              "alg2": "argmin W (Algorithm 2)", "iqbc_literal": "IQBC, literal committee (fixed cells)"}
+"""The query rules of :func:`gbs_theory.worst_step.rule_of`, as the rates table names them."""
+
+
+def _certified_cell(entry):
+    if entry.result is None:
+        return entry.note
+    r, value = entry.result, entry.value
+    text = str(value) if value.denominator == 1 else f"{value} = {fmt(float(value), 6)}"
+    if r.limit_rate is not None:
+        text += f" (infimum, approached; exact witness {fmt(float(r.rate), 6)})"
+    return text + f"; MILP lower bound {fmt(r.lower, 6)}; worst query {r.query}; {r.seconds:.1f} s"
+
+
+def rates_section(report_bound, rates, decays, figure, data_file, left_out):
+    """The three rates of each learner side by side, with what each means, and the ``E[C_t]`` figure.
+
+    ``rates`` maps a learner to its :class:`~gbs_theory.report.domain_report.CertifiedRate`,
+    ``decays`` to ``(decay, T)`` or None; ``left_out`` names the run not tabled.
+    """
+    rep = report_bound.value["conditions"]
+    theorem2 = rep.statement("theorem2")
+    lam = fmt(rep.lambda_theorem2)
+    lam_cell = lam if theorem2.applies else f"{lam}; vacuous: Theorem 2 {statement_verdict(theorem2)}"
+    rows = [(label, RULE_NAMES.get(entry.rule, "-"), lam_cell, _certified_cell(entry),
+             "-" if decays[label] is None else f"{fmt(decays[label][0])} (T = {decays[label][1]})")
+            for label, entry in rates.items()]
+    blocks = [
+        Paragraph("Three rates per learner. (a) **lambda** = eps min((1 - c*)/2, 1/4) is Theorem 2's rate: a "
+                  "function of the noise and of c* only, the same for every learner; the theorem claims "
+                  "P[h_t != h*] <= C_0 (1 - lambda)^t for Algorithm 1 testing W > c* (claim 6), and only when its "
+                  "conditions hold. (b) The **certified worst one-step rate** r of a learner's query rule is the "
+                  "infimum over every belief with 0 < p(h*) < 1 of 1 - E[C_{t+1} | F_t]/C_t, Lemma 2's odds "
+                  "C_t = (1 - p_t(h*))/p_t(h*), the rule's open choices taken adversarially; it is computed "
+                  "exactly by `gbs_theory.worst_step` (a MILP per query region, its witness belief re-verified in "
+                  "rational arithmetic). (c) The **empirical decay** is 1 - (E[C_T]/C_0)^(1/T), the mean per-step "
+                  "decay of the Monte-Carlo E[C_t] from t = 0 to the last step T where it is finite and positive."),
+        Paragraph("Why (b) is a valid bound whatever the paper's conditions: at every belief "
+                  "E[C_{t+1} | F_t] <= (1 - r) C_t, so by the tower rule E[C_t] <= (1 - r)^t C_0; and h_t != h* "
+                  "implies p_t(h*) <= 1/2, i.e. C_t >= 1, so Markov's inequality gives P[h_t != h*] <= "
+                  "P[C_t >= 1] <= E[C_t] <= C_0 (1 - r)^t (eq. 13). It bites when r > 0. It also predicts (c): "
+                  "E[C_T]/C_0 <= (1 - r)^T, so the empirical decay is at least r up to Monte-Carlo error. A rate "
+                  "of 0 says that some belief exists where the rule's query does not shrink the odds in "
+                  "expectation, not that the learner fails on average."),
+        Table(("learner", "query rule", "(a) lambda, Theorem 2", "(b) certified worst one-step rate r",
+               "(c) empirical decay of E[C_t]"), rows,
+              caption=f"C_0 = {fmt(rep.c0)}. Every rate, witness belief and query as exact fractions in "
+                      f"`{data_file}`. Left out: {left_out} (its learner's noise differs)."),
+        figure,
+    ]
+    return Section("rates", RATES_TITLE, tuple(blocks))
 
 
 def summary_text(problem, structure, bounds, runs, n_steps):
