@@ -2,16 +2,20 @@
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import xml.etree.ElementTree as ET
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 import pytest
 from matplotlib.collections import PathCollection
 
+from gbs_theory.bounds import epsilon
 from gbs_theory.domains.chain import chain_world
+from gbs_theory.noise import NoiseModel
 from gbs_theory.errors import InvalidInputError
 from gbs_theory.report import build_figures, build_report
 from gbs_theory.report import cache as cache_module
@@ -21,7 +25,7 @@ from gbs_theory.report.domain_report import problem_fingerprint
 from gbs_theory.report.figures import curves_figure, read_table, write_figure, write_table
 from gbs_theory.report.render import to_html, to_markdown
 
-SECTIONS = ("problem", "structure", "conditions", "bounds", "verdicts", "error", "learning", "metadata")
+SECTIONS = ("problem", "structure", "conditions", "bounds", "verdicts", "error", "learning", "rates", "metadata")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -125,7 +129,7 @@ def test_second_report_reads_the_cache_and_no_cache_recomputes(report, tmp_path)
                          domain_params={"n_states": 8}, cache_dir=root / "cache", progress=False)
     stages = {s["stage"]: s["cache"] for s in json.loads(again.metadata.read_text())["stages"]}
     assert stages == {"problem": "read back", "structure": "read back", "bounds": "-", "verdicts": "read back",
-                      "runs": "read back", "figures": "-", "pages": "-"}
+                      "runs": "read back", "rates": "read back", "figures": "-", "pages": "-"}
     assert (tmp_path / "again" / "report.md").read_text().split("## Run metadata")[0] == \
         result.markdown.read_text().split("## Run metadata")[0]
     forced = build_report("chain", tmp_path / "forced", n_trials=20, n_steps=15, seed=3, verdict_budget=0,
@@ -189,6 +193,89 @@ def test_statement_verdicts_are_worded_without_contradiction(statement, words):
     assert statement_verdict(statement) == words
 
 
+def _rates(result):
+    section = next(s for s in result.sections if s.key == "rates")
+    (table,) = [b for b in section.blocks if isinstance(b, Table)]
+    return section, {row[0]: dict(zip(table.header, row)) for row in table.rows}
+
+
+REPAIRED, PRINTED, V2 = "GBS-IRL v1 repaired (W > c*)", "GBS-IRL v1 (as printed, W > c_t)", "GBS-IRL v2"
+
+
+def test_rates_section_sets_the_three_rates_of_every_learner_side_by_side(report):
+    result, _ = report
+    section, rows = _rates(result)
+    assert list(rows) == [PRINTED, REPAIRED, V2, "IQBC", "random sampling"]
+    for row in rows.values():
+        assert list(row)[2:] == ["(a) lambda, Theorem 2", "(b) certified worst one-step rate r",
+                                 "(c) empirical decay of E[C_t]"]
+        assert row["(a) lambda, Theorem 2"] == "0.1"
+        assert re.fullmatch(r"0\.\d+ \(T = 15\)", row["(c) empirical decay of E[C_t]"])
+    assert rows[REPAIRED]["(b) certified worst one-step rate r"].startswith("1/10 = 0.1, its limit value (infimum")
+    assert rows[V2]["(b) certified worst one-step rate r"].startswith("0, its limit value (infimum")
+    assert rows[PRINTED]["(b) certified worst one-step rate r"].startswith("0, ")
+    assert rows["random sampling"]["(b) certified worst one-step rate r"].startswith(
+        "no exact rule: The 'strategy' parameter of worst_step must be a GBS or IQBC instance")
+    text = " ".join(b.text for b in section.blocks if isinstance(b, Paragraph))
+    assert "Markov's inequality" in text and "tower rule" in text
+
+
+def test_certified_rate_of_the_repaired_algorithm1_is_lambda_and_algorithm2s_is_zero(report):
+    result, _ = report
+    data = json.loads((result.out / "data" / "rates.json").read_text())
+    noise = NoiseModel.per_action(beta_star=0.1, n_actions=2, beta_hat=0.25)  # the fixture's noise
+    eps = epsilon(noise)
+    assert eps == pytest.approx(0.4)
+    assert data["lambda_theorem2"] == pytest.approx(eps / 4, abs=1e-15)  # c* = -1 on a chain: lambda = eps/4
+    learners = data["learners"]
+    repaired = learners[REPAIRED]
+    assert Fraction(repaired["certified_rate"]) == Fraction(1, 10) == Fraction(eps / 4).limit_denominator(10**6)
+    assert repaired["lower"] <= float(Fraction(repaired["certified_rate"])) <= float(Fraction(repaired["witness_rate"]))
+    belief = [Fraction(p) for p in repaired["witness_belief"]]
+    assert sum(belief) == 1 and len(belief) == 7 and 0 < belief[chain_world(8, rng=3).true_hypothesis] < 1
+    assert repaired["rule"] == "alg1_repaired" and len(repaired["witness_query"]) == 2
+    assert Fraction(learners[V2]["certified_rate"]) == 0 and learners[V2]["rule"] == "alg2"
+    assert Fraction(learners[PRINTED]["certified_rate"]) == 0 and learners[PRINTED]["rule"] == "alg1_printed"
+    assert learners["random sampling"]["certified_rate"] is None and learners["random sampling"]["rule"] is None
+    for label, record in learners.items():
+        if record["certified_rate"] is not None:
+            # the empirical decay must not fall far below the certified rate (E[C_T] <= C_0 (1 - r)^T)
+            assert record["empirical_decay"] >= float(Fraction(record["certified_rate"])) - 0.05, label
+
+
+def test_odds_figure_data_holds_every_learners_curve_and_the_certified_bounds(report):
+    result, _ = report
+    table = read_table(result.out / "data" / "odds.csv")
+    lines = {label: y for label, _, y in _plotted(result.figures["odds"])[0]}
+    data = json.loads((result.out / "data" / "rates.json").read_text())
+    assert set(lines) == set(table) - {"t"}
+    for label in data["learners"]:
+        np.testing.assert_array_equal(lines[label], table[label])
+        assert table[label][0] == pytest.approx(6.0)  # C_0 = (1 - 1/7) / (1/7)
+    bounds = [label for label in lines if label.startswith("bound C_0(1 - rate)^t")]
+    assert bounds == ["bound C_0(1 - rate)^t, rate 0.1 (GBS-IRL v1 repaired (W > c*))"]
+    np.testing.assert_allclose(table[bounds[0]], 6.0 * 0.9 ** np.arange(16), rtol=1e-12)
+
+
+def test_a_space_above_the_size_limit_is_said_not_computed_with_the_limit(tmp_path, monkeypatch):
+    from gbs_theory.report import domain_report
+
+    def never(*args, **kwargs):
+        raise AssertionError("worst_step called above the size limit")
+
+    monkeypatch.setattr(domain_report, "worst_step", never)
+    result = build_report("chain", tmp_path / "big", n_trials=2, n_steps=2, verdict_budget=0,
+                          domain_params={"n_states": 48}, cache_dir=tmp_path / "cache", progress=False)
+    _, rows = _rates(result)
+    limits = domain_report.WORST_STEP_LIMITS
+    assert 48 * 47 > max(limits.values())
+    for label, rule in ((PRINTED, "alg1_printed"), (REPAIRED, "alg1_repaired"), (V2, "alg2")):
+        assert rows[label]["(b) certified worst one-step rate r"] == (
+            f"not computed: N = 48, K = 47 exceeds the limit N * K <= {limits[rule]} for {rule} "
+            f"(N * K = 2256; WORST_STEP_LIMITS)")
+    assert "not computed" in result.markdown.read_text()
+
+
 def test_vacuous_theorem2_is_said_in_the_error_figures_title_and_caption(tmp_path):
     result = build_report("random", tmp_path / "r", n_trials=3, n_steps=3, verdict_budget=0,
                           cache_dir=tmp_path / "cache", progress=False)
@@ -205,8 +292,8 @@ def test_metadata_records_version_seed_parameters_and_stage_times(report):
     assert meta["versions"]["gbs-theory"]
     assert meta["parameters"]["seed"] == 3 and meta["parameters"]["n_trials"] == 20
     assert meta["code"] == code_hash() and f"from code `{code_hash()[:16]}`" in result.markdown.read_text()
-    assert [s["stage"] for s in meta["stages"]] == ["problem", "structure", "bounds", "verdicts", "runs", "figures",
-                                                    "pages"]
+    assert [s["stage"] for s in meta["stages"]] == ["problem", "structure", "bounds", "verdicts", "runs", "rates",
+                                                    "figures", "pages"]
     assert all(s["seconds"] >= 0 for s in meta["stages"])
 
 
@@ -392,8 +479,8 @@ def test_figure3_times_every_learner_on_every_size(tmp_path):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"problem": "nowhere"}, "The 'problem' parameter of build_report must be a Problem or a domain name among"),
-    ({"problem": 3}, "The 'problem' parameter of build_report must be a Problem or a domain name among"),
+    ({"problem": "nowhere"}, "The 'problem' parameter of build_report must be a Problem, a domain name among"),
+    ({"problem": 3}, "The 'problem' parameter of build_report must be a Problem, a domain name among"),
     ({"n_trials": 0}, "The 'n_trials' parameter of build_report must satisfy 1 <= n_trials; got 0 instead."),
     ({"n_steps": 2.5}, "The 'n_steps' parameter of build_report must be a integer; got 2.5 instead."),
     ({"seed": -1}, "The 'seed' parameter of build_report must satisfy 0 <= seed; got -1 instead."),

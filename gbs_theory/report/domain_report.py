@@ -32,6 +32,7 @@ import numbers
 import re
 import time
 import warnings
+from fractions import Fraction
 from pathlib import Path
 
 import networkx as nx
@@ -91,6 +92,9 @@ Keyed by :func:`gbs_theory.worst_step.rule_of`'s rule name. The chain of 32 stat
 Algorithm 1 as printed and 70 s repaired, on one loaded core; the MILPs grow faster than
 ``N * K``, so beyond these limits a first report would take minutes per learner.
 """
+
+ATTAINED = 1e-9
+"""``gap`` (``rate - lower``) within which a certified rate is taken as attained at its witness (``attain_tol``)."""
 
 EXACT_LABEL = "GBS-IRL v1, exact model (betahat = beta*)"
 ERROR_TITLE = "Theorem 2 against the empirical error"
@@ -236,10 +240,21 @@ class CertifiedRate:
 
     @property
     def value(self):
-        """The infimum of the one-step rate (a Fraction): the limit value when not attained, else ``rate``."""
-        if self.result is None:
+        """The certified rate (a Fraction) that the bound ``C_0 (1 - rate)^t`` uses, None without a result.
+
+        The infimum lies in ``[lower, rate]``: it is ``rate`` when attained (``gap`` within
+        :data:`ATTAINED`), else ``limit_rate``, the exact value at the limit belief, when
+        ``worst_step`` gives one; else the solver's lower bound ``lower`` (exactly, as a
+        binary fraction; 0 when not positive).
+        """
+        r = self.result
+        if r is None:
             return None
-        return self.result.rate if self.result.limit_rate is None else self.result.limit_rate
+        if r.gap <= ATTAINED:
+            return r.rate
+        if r.limit_rate is not None:
+            return r.limit_rate
+        return Fraction(max(r.lower, 0.0))
 
 
 def _check_beta_hat(beta_hat, problem, owner):
@@ -639,7 +654,9 @@ def _fraction(x):
 
 def _rate_record(entry):
     """One learner's certified rate as JSON: every rate and belief as an exact fraction ``"p/q"``."""
-    record = {"rule": entry.rule, "note": entry.note}
+    keys = ("certified_rate", "certified_rate_float", "witness_rate", "lower", "gap", "witness_belief",
+            "witness_query", "limit_rate", "limit_belief", "status", "n_milps", "seconds")
+    record = {"rule": entry.rule, "note": entry.note, **dict.fromkeys(keys)}
     r = entry.result
     if r is not None:
         query = list(r.query) if isinstance(r.query, tuple) else r.query

@@ -298,9 +298,11 @@ def _certified_cell(entry):
         return entry.note
     r, value = entry.result, entry.value
     text = str(value) if value.denominator == 1 else f"{value} = {fmt(float(value), 6)}"
-    if r.limit_rate is not None:
-        text += f" (infimum, approached; exact witness {fmt(float(r.rate), 6)})"
-    return text + f"; MILP lower bound {fmt(r.lower, 6)}; worst query {r.query}; {r.seconds:.1f} s"
+    if value != r.rate:
+        how = "its limit value" if value == r.limit_rate else "the MILP's lower bound"
+        text = (f"{fmt(float(value), 6)}, {how}" if value.denominator > 10**6 else text + f", {how}") + \
+            f" (infimum in [{fmt(r.lower, 6)}, {fmt(float(r.rate), 6)}], not attained)"
+    return text + f"; worst query {r.query}; {r.seconds:.1f} s"
 
 
 def rates_section(report_bound, rates, decays, figure, data_file, left_out):
