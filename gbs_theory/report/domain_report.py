@@ -653,9 +653,13 @@ def _fraction(x):
 
 
 def _rate_record(entry):
-    """One learner's certified rate as JSON: every rate and belief as an exact fraction ``"p/q"``."""
+    """One learner's certified rate as JSON: every rate and belief as an exact fraction ``"p/q"``.
+
+    The solve time is left out (it is in the table) so that the data files of a report are
+    the same whenever it is computed.
+    """
     keys = ("certified_rate", "certified_rate_float", "witness_rate", "lower", "gap", "witness_belief",
-            "witness_query", "limit_rate", "limit_belief", "status", "n_milps", "seconds")
+            "witness_query", "limit_rate", "limit_belief", "status", "n_milps")
     record = {"rule": entry.rule, "note": entry.note, **dict.fromkeys(keys)}
     r = entry.result
     if r is not None:
@@ -666,7 +670,7 @@ def _rate_record(entry):
             "witness_belief": [_fraction(p) for p in r.belief], "witness_query": query,
             "limit_rate": _fraction(r.limit_rate),
             "limit_belief": None if r.limit_belief is None else [_fraction(p) for p in r.limit_belief],
-            "status": r.status, "n_milps": r.n_milps, "seconds": r.seconds})
+            "status": r.status, "n_milps": r.n_milps})
     return record
 
 
