@@ -2,7 +2,9 @@
 
 * :func:`build_report` (``gbs-theory report``): for one domain, the problem, the
   conditions of every theorem, the structure of (X, H), the bounds, and Theorem 2 against
-  the empirical error of the learners, as a self-contained HTML page and a Markdown page.
+  the empirical error of the learners, and each learner's three rates (Theorem 2's lambda,
+  the certified worst one-step rate of its query rule, the empirical decay of E[C_t]), as
+  a self-contained HTML page and a Markdown page.
 * :func:`build_figures` (``gbs-theory figures``): the paper's Figures 1-4, 8, 10 and 11
   from their stated protocols, with the paper's numbers beside ours.
 """

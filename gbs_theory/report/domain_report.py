@@ -84,13 +84,15 @@ VERDICT_IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "eq9",
 GRAPH_MAX_CELLS = 80
 """Largest number of cells for which the 1-neighbour graph is drawn (beyond it, nobody can read it)."""
 
-WORST_STEP_LIMITS = {"alg2": 2048, "iqbc_literal": 2048, "alg1_printed": 1024, "alg1_repaired": 1024}
+WORST_STEP_LIMITS = {"alg2": 2048, "iqbc_literal": 2048, "alg1_printed": 600, "alg1_repaired": 600}
 """Largest ``N * K`` (cells times hypotheses) for which the report certifies each rule's worst one-step rate.
 
-Keyed by :func:`gbs_theory.worst_step.rule_of`'s rule name. The chain of 32 states
-(``N * K = 32 * 31 = 992``) is within every limit: about 2 s for Algorithm 2, 30 s for
-Algorithm 1 as printed and 70 s repaired, on one loaded core; the MILPs grow faster than
-``N * K``, so beyond these limits a first report would take minutes per learner.
+Keyed by :func:`gbs_theory.worst_step.rule_of`'s rule name; each limit keeps one learner's
+MILPs to seconds on one loaded core. Measured on chains (``N * K = n (n - 1)``): Algorithm 2
+takes about 0.3 s at 24 states and 1-2 s at 32; Algorithm 1 about 7-8 s (printed and
+repaired) at 24 states (552) but 30 s and 30-60 s at 32 (992), and its MILPs grow faster
+than ``N * K``, so the default chain of 32 states gets Algorithm 2's rules and says why it
+has no Algorithm 1 rate.
 """
 
 ATTAINED = 1e-9
