@@ -697,7 +697,7 @@ def _rates_section(problem, bounds, runs, rates, out, figures):
                           f"Empirical E[C_t] = mean over {summaries[next(iter(rates))].n_trials} trials of "
                           "(1 - p_t(h*))/p_t(h*), log scale, per learner; dashed, in the learner's colour, the "
                           "bound C_0(1 - rate)^t of its certified worst one-step rate, for the learners whose "
-                          "rate is positive.", table)
+                          "rate is positive" + ("." if drawn else " (none here: no bound is drawn)."), table)
     data_file = "data/rates.json"
     (out / data_file).write_text(json.dumps({
         "lambda_theorem2": float(report.lambda_theorem2), "c0": c0,
