@@ -513,7 +513,7 @@ def test_build_report_checks_its_folder_before_computing(out, message, tmp_path,
     def never(*args, **kwargs):
         raise AssertionError("computed before checking the output folder")
 
-    monkeypatch.setattr(domain_report, "get_domain", never)
+    monkeypatch.setattr(domain_report, "get_domain", lambda name: never)  # building the domain is computing
     monkeypatch.chdir(tmp_path)
     (tmp_path / "a-file").write_text("")
     with pytest.raises(InvalidInputError) as exc:
@@ -527,8 +527,9 @@ def test_build_report_accepts_a_problem_built_in_python(tmp_path):
     # A 3-state chain, two actions (left, right), the expert's reward at the right end.
     mdp = FiniteMDP.from_next_state(np.array([[0, 1], [0, 2], [1, 2]]), gamma=0.9)
     rewards = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.2]])
-    problem = make_problem("tiny chain", mdp, rewards, np.full(3, 1 / 3), 0,
-                           NoiseModel.per_action(beta_star=0.1, n_actions=2), "Three states, reward at one end.")
+    problem = make_problem("tiny chain", mdp, rewards, true_reward_index=0, prior=np.full(3, 1 / 3),
+                           noise=NoiseModel.per_action(beta_star=0.1, n_actions=2),
+                           description="Three states, reward at one end.")
     result = build_report(problem, tmp_path / "tiny", n_trials=5, n_steps=4, verdict_budget=0,
                           cache_dir=tmp_path / "cache", progress=False)
     md = result.markdown.read_text()
@@ -543,8 +544,9 @@ def test_build_report_accepts_a_problem_built_in_python(tmp_path):
                          cache_dir=tmp_path / "cache", progress=False)
     stages = {s["stage"]: s["cache"] for s in json.loads(again.metadata.read_text())["stages"]}
     assert stages["structure"] == stages["runs"] == "read back"
-    other = make_problem("tiny chain", mdp, rewards, np.full(3, 1 / 3), 1,
-                         NoiseModel.per_action(beta_star=0.1, n_actions=2), "Three states, reward at one end.")
+    other = make_problem("tiny chain", mdp, rewards, true_reward_index=1, prior=np.full(3, 1 / 3),
+                         noise=NoiseModel.per_action(beta_star=0.1, n_actions=2),
+                         description="Three states, reward at one end.")
     assert problem_fingerprint(other) != problem_fingerprint(problem)
     assert problem_fingerprint(chain_world(4, rng=0)) == problem_fingerprint(chain_world(4, rng=0))
 
