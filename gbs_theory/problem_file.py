@@ -57,7 +57,9 @@ from .problem import Problem, make_problem
 
 __all__ = ["save_problem", "load_problem", "FORMAT", "FORMAT_VERSION"]
 
+#: The ``format`` field of every problem file.
 FORMAT = "gbs-theory problem"
+#: The only ``format_version`` of a problem file this version writes and reads.
 FORMAT_VERSION = 1
 
 _NOISE_VALUES = ("gamma_star", "beta_star", "gamma_hat", "beta_hat")

@@ -25,6 +25,7 @@ from .witness import make_witness
 
 __all__ = ["DEPENDS", "CLAIMS", "derive", "evaluate_tie", "evaluate_normalisation"]
 
+#: The statement of each claim ``claim1``..``claim12`` (docs/theory/claims.md), by id.
 CLAIMS = {
     "claim1": "Lemma 1's proof step needs Assumption 1 and c* >= 0; the statement itself holds in general.",
     "claim2": "Appendix A.3's factor is (gammahat - betahat), not (gamma* - beta*); eq. (9) is right and equals "
@@ -49,6 +50,7 @@ CLAIMS = {
                "P[p_t(h*) <= 1/2] (ties); gamma* = .9, beta* = .1 with 5 or 10 actions break the per-action "
                "normalisation.",
 }
+#: The checks whose results a claim's verdict is derived from, by claim id (claim 7 is a search).
 DEPENDS = {"claim1": ("lemma1",), "claim2": ("eq9",), "claim3": ("lemma2",), "claim4": ("theorem1",),
            "claim5": ("theorem2",), "claim6": ("theorem2",), "claim8": ("theorem3",), "claim9": ("structure",),
            "claim10": ("eq11",), "claim11": ("coherence_vs_nowak",), "claim12": ("corollary2", "corollary3")}

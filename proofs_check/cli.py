@@ -176,6 +176,18 @@ def _replay(argv):
 
 
 def main(argv=None):
+    """Run the checks and write the verdicts, or replay a saved witness (``proofs-check replay FILE``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command-line arguments without the program name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 when a check could not run (a usage error exits with 2).
+    """
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["replay"]:
         return _replay(argv[1:])

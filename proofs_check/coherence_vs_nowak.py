@@ -25,8 +25,10 @@ __all__ = ["check", "evaluate", "evaluate_sign", "STATEMENT", "MIN_INSTANCES", "
 
 MIN_INSTANCES = 50
 """Spaces below which the verdict is not settled."""
+#: Spaces searched by default.
 DEFAULT_BUDGET = 250
 
+#: Claim 11 (docs/theory/claims.md): the comparison with Nowak's coherence.
 STATEMENT = ("For |A| = 2 (Assumption 1), the paper's c* = max_a min_mu max_h sum_i h([x]_i, a) mu(X_i) is at most "
              "Nowak's coherence min_mu max_h |sum_i h([x]_i) mu(X_i)|, sometimes strictly, and can be negative.")
 

@@ -14,8 +14,10 @@ from .result import NOT_SETTLED, conclude, shortfall
 
 __all__ = ["derive", "STATEMENT", "REPAIRED", "MIN_INSTANCES"]
 
+#: Corollary 1 as printed (docs/theory/statements.md).
 STATEMENT = ("Corollary 1: under the conditions of Theorem 2, for any delta > 0, P[h_t = h*] > 1 - delta as long as "
              "t >= (1/lambda) log(|H|/delta).")
+#: Corollary 1 as repaired: the constant ``C_0`` for ``|H|`` and the pair test ``W > c*``.
 REPAIRED = ("P[h_t = h*] > 1 - delta as long as t >= (1/lambda) log(C_0/delta), C_0 = (1 - p_0(h*))/p_0(h*), for "
             "Algorithm 1 with the pair test W > c*.")
 MIN_INSTANCES = 100

@@ -27,8 +27,10 @@ from .witness import make_witness
 
 __all__ = ["check", "evaluate", "readings", "STATEMENT", "REPAIRED", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
+#: Corollary 2 as printed (docs/theory/statements.md).
 STATEMENT = ("Corollary 2: if betahat > alpha in update (6), Algorithm 2 has P[h_t != h*] <= |H| (1 - lambda)^t, "
              "lambda = eps (1 - c*)/2, for all t such that W(p_t, [x]_i) <= c* for some X_i.")
+#: Corollary 2 as repaired: the condition at every step before ``t``, and ``C_0``.
 REPAIRED = ("P[h_t != h* and min_i W(p_tau, [x]_i) <= c* for every tau < t] <= C_0 (1 - lambda)^t, C_0 = "
             "(1 - p_0(h*))/p_0(h*) (Assumption 1, beta* < betahat < 1/m).")
 HORIZON = 20
@@ -36,6 +38,7 @@ READINGS = ("at t, |H|", "at t, C_0", "every step, |H|", "every step, C_0")
 PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
 MIN_INSTANCES = 30
 """Instances below which the verdict is not settled."""
+#: Instances searched by default.
 DEFAULT_BUDGET = 60
 
 

@@ -31,15 +31,19 @@ from .witness import make_witness
 __all__ = ["check", "evaluate", "evaluate_frozen", "frozen_wrong_low", "crossing_time", "STATEMENT", "REPAIRED",
            "SHARES", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
+#: Corollary 3 as printed (docs/theory/statements.md).
 STATEMENT = ("Corollary 3: if betahat > alpha in update (10), then for all t such that W(p_t, [x]_i) <= c* for some X_i, "
              "and all a in A_chat(p_t, [x]_i), P[h*([x]_i, a) != 1] <= |H| (1 - lambda)^t, lambda = eps (1 - c*)/2.")
+#: Corollary 3 as repaired (Assumption 1, two actions, ``chat > c*``, ``C_0``).
 REPAIRED = ("With Assumption 1 and |A| = 2 (update (10) is then (6)), chat > c*, the condition at every step before t and "
             "C_0 for |H|: P[some a in A_chat(p_t, .) is not optimal, and min W(p_tau) <= c* for all tau < t] <= "
             "C_0 (1 - lambda)^t.")
 PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
+#: How the instance budget is split among the three searches.
 SHARES = {"frozen": 1, "printed": 2, "repaired": 2}
 MIN_INSTANCES = 100
 """Instances (over the three searches) below which the verdict is not settled."""
+#: Instances searched by default (over the three searches).
 DEFAULT_BUDGET = 400
 TAU = 4
 

@@ -15,6 +15,7 @@ from .exact import epsilon_closed_form, error_probability, run_distribution
 __all__ = ["MAX_HORIZON", "rate", "bounds_at", "bound_gaps", "horizon", "error_curve", "two_readings",
            "search_readings"]
 
+#: The cap of :func:`horizon`, the number of steps of an exact error curve.
 MAX_HORIZON = 40
 
 
@@ -33,7 +34,7 @@ def bounds_at(inst, lam, t):
 
 
 def bound_gaps(inst, lam, P, proved, tol):
-    """``bound(t) - P[t]`` for ``t = 0 .. len(P) - 1`` (the C_0 form when ``proved``), and the
+    """``bound(t) - P[t]`` for t = 0, ..., len(P) - 1 (the C_0 form when ``proved``), and the
     first ``t`` where it is below ``-tol`` (``None`` when the bound holds throughout)."""
     gaps = [bounds_at(inst, lam, t)[proved] - P[t] for t in range(len(P))]
     return gaps, next((t for t, g in enumerate(gaps) if g < -tol), None)

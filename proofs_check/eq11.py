@@ -29,14 +29,17 @@ from .witness import make_witness
 
 __all__ = ["check", "evaluate_order", "evaluate_mass", "STATEMENT", "REPAIRED", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
+#: Eq. (11) as printed (docs/theory/setting.md, reward feedback).
 STATEMENT = ("Eq. (11): P[u | x, r*] is proportional to exp((u - r*(x))^2 / sigma), and the update is p_t(r_k) "
              "proportional to exp((u_t - r_k(x))^2 / sigmahat) p_(t-1)(r_k), sigmahat >= sigma.")
+#: Eq. (11) with the minus sign in the exponent (docs/theory/claims.md, claim 10).
 REPAIRED = ("P[u | x, r*] proportional to exp(-(u - r*(x))^2 / sigma), i.e. u ~ N(r*(x), sigma/2), and p_t(r_k) "
             "proportional to exp(-(u_t - r_k(x))^2 / sigmahat) p_(t-1)(r_k).")
 
 
 MIN_INSTANCES = 100
 """Random triples below which the verdict is not settled."""
+#: Random triples searched by default.
 DEFAULT_BUDGET = 740
 LIBRARY_SPACES = 50
 

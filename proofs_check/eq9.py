@@ -35,6 +35,7 @@ REPAIRED = ("The same with the factor (gammahat - betahat) in place of (gamma* -
 
 MIN_INSTANCES = 200
 """Instances below which the verdict is not settled."""
+#: Instances searched by default.
 DEFAULT_BUDGET = 4000
 
 

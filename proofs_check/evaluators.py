@@ -12,6 +12,7 @@ from . import (claims, coherence_vs_nowak, corollary2, corollary3, eq9, eq11, le
 
 __all__ = ["EVALUATORS"]
 
+#: The evaluator of each witness kind, by kind.
 EVALUATORS = {
     "lemma1": lemma1.evaluate_lemma,
     "lemma1_step": lemma1.evaluate_step,

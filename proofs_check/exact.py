@@ -33,6 +33,7 @@ __all__ = ["Instance", "FLOAT_TOL", "scores", "weighted_prediction", "predicted_
            "has_constant_action", "wrong_in_predicted", "one_step_margin", "worst_cell", "approval",
            "expected_eta_exact"]
 
+#: Tolerance of a comparison of floats the library computed (exact values are compared exactly).
 FLOAT_TOL = 1e-12
 RULES = ("alg1_printed", "alg1_repaired", "alg2", "alg3")
 MODELS = ("per_action", "aggregated")

@@ -50,20 +50,28 @@ from .witness import make_witness
 __all__ = ["BINS", "NOISE_GRID", "REPAIRED", "RULES", "SIZES", "STATEMENT", "DEFAULT_BUDGET", "MIN_INSTANCES", "check",
            "enumerate_spaces", "instances", "run", "witness_data"]
 
+#: Theorem 2's per-step rate with the pair test as printed (docs/theory/statements.md).
 STATEMENT = ("Theorem 2's per-step rate: Algorithm 1 (pair test W > c_t as printed) has E[C_{t+1} | F_t] <= "
              "(1 - lambda) C_t at every belief, lambda = eps min((1 - c*)/2, 1/4), on every 1-neighborly space with "
              "c* < 1 under Assumption 1.")
+#: The per-step rate with the pair test ``W > c*``.
 REPAIRED = "The same with the pair test W > c* (claim 6), verified over every belief of every space in the class."
+#: The sizes ``(m, N)`` (actions, cells) of the spaces in the class.
 SIZES = ((2, 2), (2, 3), (2, 4), (3, 2), (3, 3))  # (m, N); N = 2 has no space with K >= 2 (|H| <= N - 1)
+#: The noise levels ``(beta*, betahat)`` of the class, by number of actions ``m``.
 NOISE_GRID = {2: ((Fraction(0), Fraction(1, 10)), (Fraction(0), Fraction(1, 4)), (Fraction(1, 10), Fraction(1, 5)),
                   (Fraction(1, 10), Fraction(2, 5)), (Fraction(1, 5), Fraction(3, 10))),
               3: ((Fraction(0), Fraction(1, 10)), (Fraction(0), Fraction(1, 4)), (Fraction(1, 10), Fraction(1, 5)),
                   (Fraction(1, 10), Fraction(3, 10)), (Fraction(1, 5), Fraction(3, 10)))}
+#: Algorithm 1's two pair tests, by rule name: ``W > c_t`` (printed), ``W > c*``.
 RULES = {"alg1_printed": "c_t", "alg1_repaired": "c_star"}
 # The class has 155 instances (13 spaces x their true hypotheses x 5 noise levels); the check is settled only
 # when every one is solved, so its default budget and its minimum evidence are both the whole class.
+#: The whole class: the verdict is settled only when it has been solved.
 MIN_INSTANCES = 155
+#: Instances solved by default: the whole class.
 DEFAULT_BUDGET = MIN_INSTANCES
+#: Edges of the histogram of the certified rate over ``lambda``.
 BINS = (0.0, 0.25, 0.5, 0.75, 1.0)  # rate / lambda histogram edges: < 0, [0, .25), ..., [.75, 1), >= 1
 
 

@@ -76,6 +76,7 @@ from itertools import combinations
 
 __all__ = ["KINDS", "RULES", "Space", "game_value", "probability", "query_laws", "recompute", "runs"]
 
+#: The query rules a witness may name.
 RULES = ("alg1_printed", "alg1_repaired", "alg2", "alg3")
 _KINDS = {}
 
@@ -660,4 +661,5 @@ def _kind_theorem3_odds(data):
     return (1 - _fr(data, "c_hat")) / p_star - 1, 0, ">="
 
 
+#: Every witness kind this module recomputes.
 KINDS = tuple(sorted(_KINDS))

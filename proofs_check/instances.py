@@ -33,7 +33,9 @@ from .exact import Instance
 __all__ = ["REGIONS", "DENOMINATOR", "C_HATS", "canonical_signs", "random_signs", "random_prior", "beta_ranges",
            "random_betas", "noise_values", "random_instance", "instances", "to_space", "to_noise"]
 
+#: The noise regions an instance can be drawn from (see :func:`beta_ranges`).
 REGIONS = ("printed", "repaired", "informative", "strict", "exact", "below", "above", "flat")
+#: The noise levels ``beta*``, ``betahat`` drawn are multiples of ``1 / DENOMINATOR``.
 DENOMINATOR = 60
 C_HATS = (Fraction(0), Fraction(1, 5), Fraction(1, 2), Fraction(4, 5))
 """The thresholds ``chat`` of Algorithm 3 that Theorem 3 and Corollary 3 are checked with."""

@@ -34,6 +34,7 @@ __all__ = ["check", "lemma1_margin", "proof_step_pairs", "evaluate_lemma", "eval
 
 MIN_INSTANCES = 50
 """Spaces (with certified c*) below which the verdict is not settled."""
+#: Spaces searched by default.
 DEFAULT_BUDGET = 250
 
 STATEMENT = ("Lemma 1: if (X, H) is k-neighborly then for every p over H either some cell has W(p, [x]_i) <= c*, or "

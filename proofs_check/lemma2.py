@@ -22,14 +22,18 @@ from .witness import make_witness
 
 __all__ = ["check", "evaluate", "STATEMENT", "REPAIRED", "SHARES", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
+#: Lemma 2 as printed (docs/theory/statements.md).
 STATEMENT = ("Lemma 2: under (7) (betahat >= beta*, gammahat <= gamma*) in update (6), C_t = (1 - p_t(h*))/p_t(h*) "
              "is a non-negative supermartingale: E[C_{t+1} | F_t] <= C_t.")
+#: Lemma 2 as repaired: ``beta* <= betahat <= 1/m`` under Assumption 1.
 REPAIRED = ("Lemma 2 with beta* <= betahat <= 1/m (epsilon >= 0) under Assumption 1: E[C_{t+1} | F_t, x] <= C_t for "
             "every query cell x, hence for Algorithm 1's query.")
 SPACES = dict(K=(2, 5), N=(1, 4), A=(2, 4), assumption1=True)
+#: How the instance budget is split among the three noise regions.
 SHARES = {"printed": 35, "repaired": 40, "below": 25}
 MIN_INSTANCES = 1000
 """Instances (over the three regions) below which the verdict is not settled."""
+#: Instances searched by default (over the three regions).
 DEFAULT_BUDGET = 15000
 
 

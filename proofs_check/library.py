@@ -22,4 +22,11 @@ def module(name):
 
 
 def missing_note(name):
+    """The sentence a check's evidence gets when ``gbs_theory.<name>`` is missing.
+
+    Examples
+    --------
+    >>> missing_note("coherence")
+    "gbs_theory.coherence is not available, so the library's computation was not cross-checked."
+    """
     return f"gbs_theory.{name} is not available, so the library's computation was not cross-checked."

@@ -49,14 +49,20 @@ _MODULES = {"lemma1": lemma1, "lemma2": lemma2, "theorem1": theorem1, "theorem2"
             "corollary3": corollary3, "theorem3": theorem3, "eq9": eq9, "eq11": eq11,
             "coherence_vs_nowak": coherence_vs_nowak, "structure": structure, "claim7": situations,
             "exhaustive_rate": exhaustive_rate}
+#: The search of every check that draws instances, by id.
 SEARCHES = {sid: module.check for sid, module in _MODULES.items()}
+#: Each search's default budget, the weight by which a total budget is split.
 WEIGHTS = {sid: module.DEFAULT_BUDGET for sid, module in _MODULES.items()}
+#: Each search's number of instances below which its verdict is not settled.
 MIN_INSTANCES = {sid: module.MIN_INSTANCES for sid, module in _MODULES.items()}
+#: Each derived check: the ids it depends on and the function deriving its verdict.
 DERIVED = {"corollary1": (("theorem2",), corollary1.derive),
            **{cid: (deps, lambda results, cid=cid: claims.derive(cid, results))
               for cid, deps in claims.DEPENDS.items()}}
+#: Every check, in the order they are run and reported.
 IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "corollary2", "corollary3", "theorem3", "eq9", "eq11",
        "coherence_vs_nowak", "structure", "exhaustive_rate") + tuple(f"claim{i}" for i in range(1, 13))
+#: The default total instance budget, the sum of :data:`WEIGHTS`.
 DEFAULT_BUDGET = sum(WEIGHTS.values())
 
 

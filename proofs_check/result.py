@@ -26,11 +26,17 @@ from gbs_theory._validation import fail
 __all__ = ["HOLDS", "VIOLATED", "REPAIRED", "NOT_SETTLED", "VERDICTS", "SEARCH_KINDS", "Witness", "CheckResult",
            "verdict_of", "shortfall", "conclude"]
 
+#: Verdict: the statement as printed held on every instance.
 HOLDS = "holds"
+#: Verdict: the printed statement is violated, and no repaired form held (or none was tested).
 VIOLATED = "violated"
+#: Verdict: the printed statement is violated and the repaired one held throughout.
 REPAIRED = "holds after repair"
+#: Verdict: the evidence is too thin to decide (see :func:`shortfall`), whatever the searches found.
 NOT_SETTLED = "not settled"
+#: The four verdicts.
 VERDICTS = (HOLDS, VIOLATED, REPAIRED, NOT_SETTLED)
+#: How a check's instances were found.
 SEARCH_KINDS = ("random", "exhaustive", "random and exhaustive", "derived")
 
 

@@ -27,6 +27,7 @@ from .witness import make_witness
 
 __all__ = ["check", "situation", "evaluate_bound", "evaluate_step", "STATEMENT", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
+#: Situations 1-3 of the proof of Theorem 2 (docs/theory/statements.md).
 STATEMENT = ("Appendix A.4, Situations 1-3 of a 1-neighbour pair query: E[eta | F_t, x in {[x]_i, [x]_j}] <= 1 - eps/4, "
              "1 - eps/2 and 1 - (eps/2)(1 - p_t(h*)) respectively; in Situation 3, h([x]_i, a*_i) = -h([x]_j, a*_j) "
              "for every h != h*.")
@@ -34,6 +35,7 @@ STATEMENT = ("Appendix A.4, Situations 1-3 of a 1-neighbour pair query: E[eta | 
 
 MIN_INSTANCES = 500
 """Instances below which the verdict is not settled."""
+#: Instances searched by default.
 DEFAULT_BUDGET = 6000
 
 
@@ -62,6 +64,7 @@ def step_breakers(inst, i, j):
 
 
 def evaluate_bound(data):
+    """``(E[eta | F_t, x in {[x]_i, [x]_j}], the Situation's bound, "<=")`` for the witness's pair."""
     inst = Instance.from_json(data)
     i, j = data["pair"]
     return pair_eta(inst, inst.prior, i, j), bound(inst, inst.prior, situation(inst, inst.prior, i, j)), "<="

@@ -34,15 +34,18 @@ from .witness import make_witness
 __all__ = ["check", "evaluate_one", "exhaustive_size", "STATEMENT", "EXHAUSTIVE", "SHARES", "MIN_INSTANCES",
            "DEFAULT_BUDGET"]
 
+#: Claim 9 (docs/theory/claims.md): when ``c* = 1``, and the size of 1-neighborly spaces.
 STATEMENT = ("c* = 1 exactly when some hypothesis has one action optimal in every cell (then lambda = 0); and a "
              "1-neighborly (X, H) with c* < 1 has |H| <= N - 1, so Theorem 2 cannot apply to |X| = 10, |H| = 500.")
 
 
 EXHAUSTIVE = ((3, 2), (4, 2), (3, 3))
 """The (cells N, actions m) enumerated exhaustively."""
+#: How the instance budget is split between the random and the exhaustive search.
 SHARES = {"random": 1, "exhaustive": 60}
 MIN_INSTANCES = 100
 """Random spaces of part (a) below which the verdict is not settled."""
+#: Instances searched by default.
 DEFAULT_BUDGET = 18300
 
 

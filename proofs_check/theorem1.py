@@ -36,14 +36,18 @@ from .witness import make_witness
 __all__ = ["check", "STATEMENT", "REPAIRED", "frozen_witness", "above_witness", "drift", "evaluate_error",
            "evaluate_ratio", "SHARES", "MIN_INSTANCES", "DEFAULT_BUDGET"]
 
+#: Theorem 1 as printed (docs/theory/statements.md).
 STATEMENT = ("Theorem 1: if betahat and gammahat satisfy (7) in update (6), Algorithm 1 is consistent: "
              "lim_t P[h_t != h*] = 0.")
+#: Theorem 1 as repaired: ``beta* <= betahat < 1/m`` under Assumption 1.
 REPAIRED = ("Theorem 1 with beta* <= betahat < 1/m (strict, so that the update is informative), under Assumption 1 "
             "(evidence up to a finite horizon: the exact error decreases on every instance).")
 HORIZON = 20
+#: How the instance budget is split among the three searches.
 SHARES = {"consistency": 3, "martingale": 1, "near vertex": 1}
 MIN_INSTANCES = 100
 """Instances (over the three searches) below which the verdict is not settled."""
+#: Instances searched by default (over the three searches).
 DEFAULT_BUDGET = 800
 
 

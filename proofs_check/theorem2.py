@@ -36,17 +36,22 @@ __all__ = ["check", "per_step_margin", "sample_theorem2_instance", "chain_empiri
            "evaluate_sample_size", "evaluate_step", "STATEMENT", "REPAIRED", "RULES", "SHARES", "MIN_INSTANCES",
            "DEFAULT_BUDGET"]
 
+#: Theorem 2, inequality (8), as printed (docs/theory/statements.md).
 STATEMENT = ("Theorem 2 / (8): if (X, H) is 1-neighborly and betahat > alpha in update (6), Algorithm 1 has "
              "P[h_t != h*] <= |H| (1 - lambda)^t with lambda = eps min((1 - c*)/2, 1/4), eps = min_x eps(x) of eq. (9).")
+#: Theorem 2 as repaired: ``C_0`` for ``|H|`` and the pair test ``W > c*``.
 REPAIRED = ("P[h_t != h*] <= C_0 (1 - lambda)^t with C_0 = (1 - p_0(h*))/p_0(h*), for Algorithm 1 with the pair test "
             "W > c* (claim 6), under Assumption 1, 1-neighborly, c* < 1 and alpha < betahat < 1/m.")
+#: Algorithm 1's two pair tests: as printed (``W > c_t``) and repaired (``W > c*``).
 RULES = ("alg1_printed", "alg1_repaired")
 PRIOR_KINDS = ("uniform", "random", "skewed", "tied")
 BELIEFS_PER_SPACE = 30
 MAX_BROKEN = 6  # beliefs breaking the per-step rate whose exact error curve is then computed
+#: How the instance budget is split between the per-step and the curve searches.
 SHARES = {"per-step": 1, "curves": 2}
 MIN_INSTANCES = 60
 """Instances meeting the conditions (per-step and curves together) below which the verdict is not settled."""
+#: Instances searched by default.
 DEFAULT_BUDGET = 200
 LIBRARY_INSTANCES = 50  # instances on which the library's bounds are compared
 LIBRARY_QUERIES = 400   # draws of the library's GBS compared with Algorithm 1's admissible queries

@@ -32,12 +32,15 @@ from .witness import make_witness
 __all__ = ["check", "stopped_wrong", "evaluate_stop", "evaluate_odds", "STATEMENT", "SHARES", "MIN_INSTANCES",
            "DEFAULT_BUDGET"]
 
+#: Theorem 3 as printed (docs/theory/statements.md).
 STATEMENT = ("Theorem 3: if betahat, gammahat satisfy (7) (in update (10), used by Algorithm 3), then for any a in "
              "A_chat(p, [x]_i), lim_t P[h*([x]_i, a) != 1] = 0.")
 TAU = 6
+#: How the instance budget is split between the two searches.
 SHARES = {"early stop": 1, "lemma 2": 3}
 MIN_INSTANCES = 400
 """Instances (over both searches) below which the verdict is not settled."""
+#: Instances searched by default (over both searches).
 DEFAULT_BUDGET = 4000
 
 

@@ -26,6 +26,7 @@ from .result import Witness
 __all__ = ["kinds", "make_witness", "save_witness", "load_witness", "witness_from_dict", "replay", "differences",
            "RELATIONS"]
 
+#: The relations a witness may state between its two sides, by symbol.
 RELATIONS = {"<=": operator.le, "<": operator.lt, "==": operator.eq, ">=": operator.ge, ">": operator.gt,
              "!=": operator.ne}
 FIELDS = ("kind", "description", "instance", "lhs", "rhs", "relation", "holds")

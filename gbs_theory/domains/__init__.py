@@ -6,7 +6,7 @@ returns a :class:`~gbs_theory.problem.Problem` whose reward sample follows
 range and sparsity, prior proportional to sparsity) for the paper's domains:
 
 ========== ================================ ======== ======== ==============
-name       constructor                      |X|      |A|      transitions
+name       constructor                      ``|X|``  ``|A|``  transitions
 ========== ================================ ======== ======== ==============
 chain      :func:`chain_world`              32       2        deterministic
 random     :func:`random_mdp`               10       5        stochastic
@@ -36,6 +36,7 @@ __all__ = ["Problem", "chain_world", "random_mdp", "puddle_world", "trap_world",
            "gymnasium_env", "GYMNASIUM_PREFIX", "sample_rewards", "sparsity_level", "RewardSample", "get_domain",
            "DOMAINS"]
 
+#: The constructor of each of the paper's domains and of the chain world, by the name :func:`get_domain` takes.
 DOMAINS = {
     "chain": chain_world,
     "random": random_mdp,

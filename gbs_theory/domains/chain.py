@@ -8,7 +8,7 @@ greedy policy is the threshold ``right iff x < b`` with a unique optimal action 
 state (Assumption 1), and ``Q`` differs by exactly 1 between the two actions.
 
 Neighbouring states ``x, x + 1`` disagree only under ``b = x + 1``, so (X, H) is
-1-neighborly with N = n cells and |H| = n - 1. Without the two constant thresholds
+1-neighborly with N = n cells and ``|H| = n - 1``. Without the two constant thresholds
 (``b = 0``, ``b = n``), no hypothesis has one action optimal everywhere, so c* < 1 and
 Theorem 2 applies (docs/theory/claims.md, claim 9).
 """
@@ -47,7 +47,7 @@ def chain_world(n_states=32, *, rng=None, true_boundary=None, beta_star=0.1, bet
     Parameters
     ----------
     n_states : int, default 32
-        Length of the chain (``n >= 3``); |H| = n - 1 and N = n.
+        Length of the chain (``n >= 3``); ``|H| = n - 1`` and ``N = n``.
     rng : seed or numpy.random.Generator, optional
         Draws the true boundary when ``true_boundary`` is None.
     true_boundary : int, optional

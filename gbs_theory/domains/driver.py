@@ -39,6 +39,7 @@ from ._rewards import sample_rewards
 
 __all__ = ["driver", "driver_mdp", "driver_reward", "N_LANES"]
 
+#: Lanes of the road: the two shoulders ``0`` and ``N_LANES - 1`` and the three central lanes between.
 N_LANES = 5
 SHOULDERS = (0, N_LANES - 1)
 CRASH, SHOULDER, LANE_CHANGE = -10.0, -1.0, -0.1

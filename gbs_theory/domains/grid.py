@@ -43,6 +43,7 @@ from ._rewards import sample_rewards
 __all__ = ["grid_world", "grid_moves", "grid_coordinates", "goal_distances", "UP", "RIGHT", "DOWN", "LEFT",
            "DIRECTIONS"]
 
+#: The four actions of a grid, in this order; rows are numbered from the top, so ``UP`` lowers the row.
 UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
 DIRECTIONS = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
 """``DIRECTIONS[a]`` is the ``(d_row, d_col)`` of action ``a``."""

@@ -38,7 +38,9 @@ __all__ = ["puddle_world", "puddle_mdp", "puddle_reward", "MOVE_PROBABILITIES", 
 
 MOVE_PROBABILITIES = {-1: 0.06, 0: 0.24, 1: 0.40, 2: 0.24, 3: 0.06}
 """Probability of moving ``k`` cells along the chosen direction (``-1``: one cell back)."""
+#: The centre segments ``((u0, v0), (u1, v1))`` of the two puddles, in the unit square.
 PUDDLES = (((0.10, 0.75), (0.45, 0.75)), ((0.45, 0.40), (0.45, 0.80)))
+#: Radius of each puddle's capsule around its segment.
 PUDDLE_RADIUS = 0.1
 
 

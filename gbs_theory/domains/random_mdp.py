@@ -1,4 +1,4 @@
-"""Random MDPs without structure (paper, Section 4.1: |X| in {10, 50, 100}, |A| in {5, 10}).
+"""Random MDPs without structure (paper, Section 4.1: ``|X|`` in {10, 50, 100}, ``|A|`` in {5, 10}).
 
 "MDPs with no particular structure (both in terms of transitions and in terms of
 rewards)". Our reading, all drawn from ``rng``:

@@ -37,6 +37,7 @@ from .grid import DIRECTIONS, DOWN, LEFT, grid_coordinates, grid_moves
 
 __all__ = ["trap_world", "trap_mdp", "TRAP_ROOMS"]
 
+#: The trap rooms ``(room row, room column)`` from the top left: top-middle, middle-left, middle-right.
 TRAP_ROOMS = ((0, 1), (1, 0), (1, 2))
 N_ROOMS = 3
 

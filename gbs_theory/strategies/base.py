@@ -27,8 +27,8 @@ STOP = -1
 """The index a strategy returns for a row it has stopped (Algorithm 3's stopping rule)."""
 
 TIE_RULES = ("random", "first")
-_DTYPES = (np.float32, np.float64)
 """How a strategy picks among tied candidates: uniformly at random, or the lowest index."""
+_DTYPES = (np.float32, np.float64)
 
 
 @dataclass(frozen=True, eq=False)
