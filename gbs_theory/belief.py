@@ -57,6 +57,13 @@ def membership_matrix(hs, dtype=np.float32):
     """The membership matrix ``M[k, a * N + i] = 1[a in A_k([x]_i)]`` of ``hs``, shape (K, A * N).
 
     Cached per space and dtype (the driver's is about 170 MB in float32); read-only.
+
+    Examples
+    --------
+    >>> from gbs_theory.hypotheses import HypothesisSpace
+    >>> hs = HypothesisSpace.from_signs([[[1, -1], [1, -1]], [[1, -1], [-1, 1]], [[-1, 1], [-1, 1]]])
+    >>> membership_matrix(hs).astype(int).tolist()  # columns a * N + i
+    [[1, 1, 0, 0], [1, 0, 0, 1], [0, 0, 1, 1]]
     """
     per_dtype = _MEMBERSHIP.setdefault(hs, {})
     key = np.dtype(dtype).str
@@ -91,6 +98,13 @@ def action_mass(hs, probabilities, dtype=np.float32):
     -------
     ndarray of shape (T, N, A), ``dtype``
         A transposed view of the ``(T, A, N)`` product.
+
+    Examples
+    --------
+    >>> from gbs_theory.hypotheses import HypothesisSpace
+    >>> hs = HypothesisSpace.from_signs([[[1, -1], [1, -1]], [[1, -1], [-1, 1]], [[-1, 1], [-1, 1]]])
+    >>> action_mass(hs, [[0.5, 0.25, 0.25]])[0].tolist()  # delta(p, i, a), (T, N, A)
+    [[0.75, 0.25], [0.5, 0.5]]
     """
     K, N, A = hs.signs.shape
     M = membership_matrix(hs, dtype)
@@ -114,6 +128,13 @@ def distinct_rows(a):
 
     Trials with the same history have bit-identical posteriors (all of them at the prior,
     at step 0); computing once per distinct row is exact and saves the costly first steps.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rows, index = distinct_rows(np.array([[1, 2], [3, 4], [1, 2]]))
+    >>> rows.tolist(), index.tolist()
+    ([[1, 2], [3, 4]], [0, 1, 0])
     """
     if a.shape[0] <= 1:
         return a, np.arange(a.shape[0])
@@ -126,12 +147,25 @@ def weighted_prediction(delta):
 
     Reduces over the actions in the ``(T, A, N)`` layout of :func:`action_mass` (a
     reduction along a strided axis of length A is many times slower).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> weighted_prediction(np.array([[[0.75, 0.25], [0.5, 0.5]]])).tolist()
+    [[0.5, 0.0]]
     """
     return 2.0 * delta.transpose(0, 2, 1).max(axis=1) - 1.0
 
 
 def predicted_actions(delta, atol=TIE_ATOL):
-    """``A*(p, i)``: the actions whose ``f = 2 delta - 1`` is within ``atol`` of ``W``; (T, N, A) bool."""
+    """``A*(p, i)``: the actions whose ``f = 2 delta - 1`` is within ``atol`` of ``W``; (T, N, A) bool.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> predicted_actions(np.array([[[0.75, 0.25], [0.5, 0.5]]])).tolist()
+    [[[True, False], [True, True]]]
+    """
     d = delta.transpose(0, 2, 1)
     return (d >= d.max(axis=1, keepdims=True) - atol / 2.0).transpose(0, 2, 1)
 
@@ -158,6 +192,15 @@ class Beliefs:
         ``-inf`` marks a hypothesis ruled out by a noiseless answer.
     rewards : ndarray of float64, shape (K, X), or None
         The state reward of each hypothesis, needed only by :meth:`update_reward`.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> b = Beliefs.from_prior(p.hypotheses, n_trials=2)
+    >>> b = b.update(cells=[0, 3], actions=[1, 0], noise=p.noise)
+    >>> b.map_hypothesis().tolist()
+    [0, 0]
     """
 
     hs: HypothesisSpace

@@ -118,6 +118,12 @@ def epsilon_printed(noise):
     ------
     AssumptionViolationError
         If some ``gammahat`` or ``betahat`` is zero (the printed form divides by both).
+
+    Examples
+    --------
+    >>> from gbs_theory.noise import NoiseModel
+    >>> round(float(epsilon_printed(NoiseModel.per_action(beta_star=0.1, n_actions=2, beta_hat=0.2))), 6)
+    0.5
     """
     gs, bs, gh, bh = _noise_arrays(noise, "epsilon_printed")
     if (gh == 0).any() or (bh == 0).any():
@@ -167,6 +173,13 @@ def expected_eta(noise, delta, optimal, cell=None):
         If an answer of positive probability has zero likelihood under every hypothesis
         (update (6) would divide by zero), or the per-action model meets several optimal
         actions.
+
+    Examples
+    --------
+    >>> from gbs_theory.noise import NoiseModel
+    >>> noise = NoiseModel.per_action(beta_star=0.1, n_actions=2, beta_hat=0.2)
+    >>> round(float(expected_eta(noise, [0.5, 0.5], [True, False])), 6)  # 1 - (1 - 0.5) * 0.375
+    0.8125
     """
     owner = "expected_eta"
     if not isinstance(noise, NoiseModel):
@@ -215,6 +228,11 @@ def rate_lambda(eps, c_star, statement="theorem2"):
     AssumptionWarning
         When ``lambda <= 0``: the bound then says nothing (``eps <= 0`` when ``betahat <=
         beta*`` somewhere, claim 4, or ``betahat >= 1/m``, claim 3; ``c* = 1``, claim 9).
+
+    Examples
+    --------
+    >>> rate_lambda(0.4, 0.0), rate_lambda(0.4, 0.0, statement="corollary2")
+    (0.1, 0.2)
     """
     owner = "rate_lambda"
     check_choice(statement, "statement", owner, _STATEMENTS)
@@ -246,6 +264,11 @@ def initial_odds(p0_true):
     ----------
     p0_true : float
         ``p_0(h*)`` in (0, 1].
+
+    Examples
+    --------
+    >>> float(initial_odds(0.25))
+    3.0
     """
     return _odds(check_scalar(p0_true, "p0_true", "initial_odds", low=0.0, high=1.0, low_inclusive=False))
 
@@ -272,6 +295,12 @@ class Theorem2Bound:
         ``|H| (1 - lambda)^t``, eq. (8) as printed.
     proved : ndarray of float64, shape of ``t``
         ``C_0 (1 - lambda)^t``, what the proof gives (claim 5).
+
+    Examples
+    --------
+    >>> b = theorem2_bound([0, 1], lam=0.5, n_hypotheses=4)
+    >>> b.c0, b.proved.tolist()
+    (3.0, [3.0, 1.5])
     """
 
     t: np.ndarray
@@ -361,6 +390,12 @@ class SampleComplexity:
         ``(1 - lambda)^t <= exp(-lambda t)``.
     smallest_proved : int or float
         The smallest ``t`` with ``C_0 (1 - lambda)^t <= delta``.
+
+    Examples
+    --------
+    >>> sc = sample_complexity(0.05, 0.1, 100, p0_true=0.01)
+    >>> sc.printed, sc.proved
+    (77, 76)
     """
 
     delta: float

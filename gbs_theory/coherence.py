@@ -122,6 +122,12 @@ class SolveAttempt:
         the same: only the final certificate counts).
     solve_time : float
         Seconds spent inside the solver by this attempt.
+
+    Examples
+    --------
+    >>> sol = solve_game([[1, -1], [-1, 1]])
+    >>> [type(a).__name__ for a in sol.attempts][:1]
+    ['SolveAttempt']
     """
 
     solver: str
@@ -170,6 +176,12 @@ class GameSolution:
     attempts : tuple of SolveAttempt
         Every attempt made, in the order of the chain; the last one was accepted. Empty
         for a shortcut.
+
+    Examples
+    --------
+    >>> sol = solve_game([[1, -1], [-1, 1]])  # matching pennies
+    >>> round(float(sol.value), 6), sol.mu.round(6).tolist()
+    (0.0, [0.5, 0.5])
     """
 
     value: float
@@ -217,6 +229,15 @@ class CoherenceResult:
         status, reduced size, solver time, exact bounds).
     wall_time : float
         Seconds for the whole computation.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.coherence import coherence
+    >>> res = coherence(p.hypotheses)
+    >>> float(res.c_star), res.per_action.tolist(), res.gap <= 1e-7
+    (-1.0, [-1.0, -1.0], True)
     """
 
     c_star: float
@@ -357,6 +378,13 @@ def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=
         If some hypothesis has both actions optimal in some cell (no binary reading).
     SolverError
         As in :func:`coherence`.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> round(float(nowak_coherence(p.hypotheses).value), 6)
+    0.0
     """
     owner = "nowak_coherence"
     _check_space(hs, owner)
@@ -389,6 +417,12 @@ def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=T
         If ``payoff`` is not a non-empty 2-D array of +-1.
     SolverError
         As in :func:`coherence`.
+
+    Examples
+    --------
+    >>> sol = solve_game([[1, -1, 1], [-1, 1, 1]])  # the last column is dominated by the others
+    >>> round(float(sol.value), 6), sol.reduced_shape
+    (0.0, (2, 2))
     """
     G = _check_payoff(payoff, "solve_game")
     options = _check_options("solve_game", solver, gap_tol, exact, reduce, method, batch, max_rounds,
@@ -462,6 +496,12 @@ def reduce_game(payoff):
         kept row is entrywise ``>=`` it. The value of the game on ``payoff[rows][:, cols]``
         equals the value on ``payoff``, and optimal strategies of the reduced game,
         padded with zeros, are optimal for the whole game.
+
+    Examples
+    --------
+    >>> rows, cols = reduce_game([[1, -1, 1], [-1, 1, 1], [1, -1, 1]])
+    >>> rows.tolist(), cols.tolist()
+    ([0, 1], [0, 1])
     """
     return _reduce(_check_payoff(payoff, "reduce_game"))
 

@@ -51,6 +51,14 @@ class Condition:
         Why the statements need it, citing the claims of docs/theory/claims.md.
     used_by : tuple of str
         The statements (names of :class:`StatementReport`) that require it.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2, beta_star=0.1, beta_hat=0.2)
+    >>> c = conditions(p.hypotheses, p.noise, p.true_hypothesis).conditions[0]
+    >>> c.key, c.holds
+    ('assumption1', True)
     """
 
     key: str
@@ -100,6 +108,14 @@ class StatementReport:
         (claim 6).
     caveats : tuple of str
         Further doubts about the proof, independent of the input.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2, beta_star=0.1, beta_hat=0.1)  # an exact noise model
+    >>> s = conditions(p.hypotheses, p.noise, p.true_hypothesis).statements[0]
+    >>> s.name, s.applies
+    ('theorem1', False)
     """
 
     name: str
@@ -207,6 +223,14 @@ class ConditionsReport:
         ``lambda`` of Corollaries 2 and 3.
     conditions : tuple of Condition
     statements : tuple of StatementReport
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2, beta_star=0.1, beta_hat=0.2)
+    >>> rep = conditions(p.hypotheses, p.noise, p.true_hypothesis)
+    >>> rep.neighborliness, float(rep.c_star), round(rep.epsilon, 4)
+    (1, -1.0, 0.375)
     """
 
     n_hypotheses: int
@@ -401,6 +425,14 @@ def conditions(hs, noise, true_hypothesis=None, *, coherence=None, c_star=None, 
         If the noise does not fit the space (number of cells or actions), both ``coherence``
         and ``c_star`` are given, ``coherence`` is not a CoherenceResult over the space's
         m actions, or a given c* contradicts the exact test for ``c* = 1``.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2, beta_star=0.1, beta_hat=0.2)
+    >>> rep = conditions(p.hypotheses, p.noise, p.true_hypothesis)
+    >>> [s.name for s in rep.statements if s.applies]
+    ['theorem1', 'theorem2', 'corollary1', 'corollary2']
     """
     owner = "conditions"
     if not isinstance(hs, HypothesisSpace):

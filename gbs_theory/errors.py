@@ -20,36 +20,102 @@ __all__ = [
 
 
 class GBSError(Exception):
-    """Base class of every exception raised by gbs-theory."""
+    """Base class of every exception raised by gbs-theory.
+
+    Examples
+    --------
+    >>> from gbs_theory import GBSError, InvalidInputError, SolverError
+    >>> issubclass(InvalidInputError, GBSError), issubclass(SolverError, GBSError)
+    (True, True)
+    """
 
 
 class InvalidInputError(GBSError, ValueError):
-    """An argument does not have the shape, type or value the function requires."""
+    """An argument does not have the shape, type or value the function requires.
+
+    Examples
+    --------
+    >>> from gbs_theory import InvalidInputError, NoiseModel
+    >>> try:
+    ...     NoiseModel.per_action(beta_star=1.5, n_actions=2)
+    ... except InvalidInputError as e:
+    ...     print(isinstance(e, ValueError), e)
+    True The 'beta_star' parameter of NoiseModel.per_action must lie in [0, 1]; got 1.5 instead.
+    """
 
 
 class AssumptionViolationError(InvalidInputError):
-    """The input is well formed but breaks an assumption a statement of the paper needs."""
+    """The input is well formed but breaks an assumption a statement of the paper needs.
+
+    Examples
+    --------
+    >>> from gbs_theory import AssumptionViolationError, InvalidInputError
+    >>> issubclass(AssumptionViolationError, InvalidInputError)
+    True
+    """
 
 
 class SolverError(GBSError, RuntimeError):
-    """A numerical procedure did not reach a certified answer."""
+    """A numerical procedure did not reach a certified answer.
+
+    Examples
+    --------
+    >>> from gbs_theory import SolverError
+    >>> issubclass(SolverError, RuntimeError)
+    True
+    """
 
 
 class OptionalDependencyError(GBSError, ImportError):
-    """A feature needs a package of an optional extra that is not installed; the message names the extra."""
+    """A feature needs a package of an optional extra that is not installed; the message names the extra.
+
+    Examples
+    --------
+    >>> from gbs_theory import GBSError, OptionalDependencyError
+    >>> issubclass(OptionalDependencyError, GBSError), issubclass(OptionalDependencyError, ImportError)
+    (True, True)
+    """
 
 
 class GBSWarning(UserWarning):
-    """Base class of every warning issued by gbs-theory."""
+    """Base class of every warning issued by gbs-theory.
+
+    Examples
+    --------
+    >>> from gbs_theory import AssumptionWarning, ConvergenceWarning, GBSWarning
+    >>> issubclass(AssumptionWarning, GBSWarning), issubclass(ConvergenceWarning, UserWarning)
+    (True, True)
+    """
 
 
 class AssumptionWarning(GBSWarning):
-    """The input is usable but breaks an assumption of one of the paper's statements."""
+    """The input is usable but breaks an assumption of one of the paper's statements.
+
+    Examples
+    --------
+    >>> from gbs_theory import AssumptionWarning, GBSWarning
+    >>> issubclass(AssumptionWarning, GBSWarning)
+    True
+    """
 
 
 class ConvergenceWarning(GBSWarning):
-    """An iterative procedure stopped before reaching its requested accuracy."""
+    """An iterative procedure stopped before reaching its requested accuracy.
+
+    Examples
+    --------
+    >>> from gbs_theory import ConvergenceWarning, GBSWarning
+    >>> issubclass(ConvergenceWarning, GBSWarning)
+    True
+    """
 
 
 class AxisOrderWarning(GBSWarning):
-    """An array is valid as given but its axes may be in the wrong order (the message says how to fix it)."""
+    """An array is valid as given but its axes may be in the wrong order (the message says how to fix it).
+
+    Examples
+    --------
+    >>> from gbs_theory import AxisOrderWarning, GBSWarning
+    >>> issubclass(AxisOrderWarning, GBSWarning)
+    True
+    """

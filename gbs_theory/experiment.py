@@ -105,6 +105,15 @@ class TrialRecords:
     value_loss : ndarray of float64
         ``mean_x [V*(x) - V^pi(x)]`` under ``r*``: the loss of the learner's policy averaged
         uniformly over the states (a uniform start distribution).
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.strategies import GBS
+    >>> rec = run_experiment(p, {"gbs": GBS()}, n_trials=2, n_steps=3, progress=False).records["gbs"]
+    >>> rec.cell.shape, rec.map_correct.shape
+    ((2, 3), (2, 4))
     """
 
     state: np.ndarray
@@ -140,6 +149,15 @@ class ExperimentResult:
         How many trials were computed by this call (the others were loaded).
     directory : Path or None
         Where the batches are stored.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.strategies import GBS
+    >>> res = run_experiment(p, {"gbs": GBS()}, n_trials=2, n_steps=3, progress=False)
+    >>> res.records["gbs"].cell.shape, res.summary("gbs").n_trials
+    ((2, 3), 2)
     """
 
     records: dict
@@ -156,6 +174,13 @@ def learner_policies(hs):
 
     The learner acts on its MAP hypothesis ``hhat_t`` (the output of Algorithms 1-3); with
     several optimal actions it takes the first, a fixed documented rule.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> learner_policies(p.hypotheses).tolist()
+    [[1, 0, 0, 0], [1, 1, 0, 0], [1, 1, 1, 0]]
     """
     if not isinstance(hs, HypothesisSpace):
         fail("hs", "learner_policies", "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
@@ -177,6 +202,14 @@ def policy_metrics(problem, hypotheses=None):
         ``|{x : pi_k(x) in A*(x)}|``.
     value_loss : ndarray of float64, shape (J,)
         ``mean_x [V*(x) - V^{pi_k}(x)]`` under ``r*``.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> accuracy, loss = policy_metrics(p)
+    >>> accuracy.tolist(), loss.round(3).tolist()
+    ([3, 4, 3], [9.75, 0.0, 9.75])
     """
     if not isinstance(problem, Problem):
         fail("problem", "policy_metrics", "be a Problem", f"an object of type {type(problem).__name__}")
@@ -321,6 +354,13 @@ def map_decision(log_p, true_hypothesis, tie_atol=TIE_ATOL):
         The lowest index among the hypotheses tied at the top.
     map_correct : ndarray of bool, shape (T,)
         Whether ``h*`` is the only hypothesis tied at the top.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> best, correct = map_decision(np.log([[0.5, 0.3, 0.2], [0.4, 0.4, 0.2]]), true_hypothesis=0)
+    >>> best.tolist(), correct.tolist()
+    ([0, 0], [True, False])
     """
     top = log_p.max(axis=1, keepdims=True)
     tied = log_p >= top - tie_atol
@@ -466,6 +506,15 @@ def run_experiment(problem, strategies, n_trials=200, n_steps=100, seed=0, *, no
     InvalidInputError
         On a problem, strategy or count of the wrong kind, reward queries without
         ``sigma`` or state rewards.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.strategies import GBS, RandomQueries
+    >>> res = run_experiment(p, [GBS(), RandomQueries()], n_trials=4, n_steps=5, seed=0, progress=False)
+    >>> list(res.records), res.summary(list(res.records)[0]).error_rate.shape
+    (['GBS-v1', 'Random'], (6,))
     """
     owner = "run_experiment"
     if not isinstance(problem, Problem):

@@ -33,6 +33,13 @@ def rows_first_appearance(packed):
         ``first[g]`` is the first row of group ``g``; increasing.
     inverse : ndarray of int, shape (R,)
         ``inverse[j]`` is the group of row ``j``, so ``packed[first[inverse]] == packed``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> first, inverse = rows_first_appearance(np.array([[3, 1], [0, 0], [3, 1]], dtype=np.uint8))
+    >>> first.tolist(), inverse.tolist()
+    ([0, 1], [0, 1, 0])
     """
     packed = np.ascontiguousarray(packed)
     keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
@@ -65,6 +72,12 @@ class HypothesisSpace:
         merged into each hypothesis.
     hypothesis_of_input : ndarray of int64, shape (K_in,)
         The hypothesis each input row became.
+
+    Examples
+    --------
+    >>> hs = HypothesisSpace.from_signs([[[1, -1], [1, -1]], [[1, -1], [-1, 1]], [[-1, 1], [-1, 1]]])
+    >>> hs.n_hypotheses, hs.n_cells, hs.n_actions, hs.prior.tolist()
+    (3, 2, 2, [0.3333333333333333, 0.3333333333333333, 0.3333333333333333])
     """
 
     signs: np.ndarray

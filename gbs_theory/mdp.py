@@ -353,6 +353,13 @@ class GymnasiumModel(NamedTuple):
         Expected reward ``r[x, a]`` of a transition from ``x`` under ``a``; 0 in terminal states.
     terminal : ndarray of bool, shape (X,)
         States entered by a terminating transition, made absorbing.
+
+    Examples
+    --------
+    >>> import gymnasium
+    >>> model = FiniteMDP.from_gymnasium(gymnasium.make("FrozenLake-v1"), 0.95)
+    >>> model.mdp.n_states, model.reward.shape, int(model.terminal.sum())
+    (16, (16, 4), 5)
     """
 
     mdp: "FiniteMDP"

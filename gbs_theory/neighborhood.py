@@ -133,6 +133,13 @@ def is_k_neighborly(hs, k):
     ------
     InvalidInputError
         If ``hs`` is not a HypothesisSpace or ``k`` is not an integer ``>= 0``.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> hs = chain_world(4, true_boundary=2).hypotheses
+    >>> is_k_neighborly(hs, 1), is_k_neighborly(hs, 0)
+    (True, False)
     """
     hs, k = _check_inputs(hs, k, "is_k_neighborly")
     return _is_connected(hs.n_cells, *_neighbor_edges(hs, k)[:2])
@@ -168,6 +175,12 @@ def neighborliness(hs):
     ``N^2 / 2`` comparisons of ``K A / 64`` words, far fewer when many pairs lie within the
     answer, and ``O(N K A / 64)`` memory. The driver domain (N = 16,875, K = 500, answer
     438) takes about 0.3 s of CPU instead of 8 s for Prim's algorithm on all pairs.
+
+    Examples
+    --------
+    >>> from gbs_theory.hypotheses import HypothesisSpace
+    >>> neighborliness(HypothesisSpace.from_signs([[[1, -1], [-1, 1]], [[-1, 1], [1, -1]]]))  # the two cells differ under both
+    2
     """
     hs, _ = _check_inputs(hs, 0, "neighborliness")
     N = hs.n_cells
@@ -194,6 +207,12 @@ def cell_distances(hs, pairs):
     Returns
     -------
     ndarray of int64, shape (P,)
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> cell_distances(chain_world(4, true_boundary=2).hypotheses, [(0, 1), (0, 3)]).tolist()
+    [1, 3]
     """
     hs, _ = _check_inputs(hs, 0, "cell_distances")
     p = np.asarray(pairs)

@@ -43,6 +43,13 @@ class Problem:
         What the instance is, with its modelling choices.
     params : dict
         The parameters that built it (for caching and reports).
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> p.name, p.mdp.n_states, p.rewards.shape, p.true_hypothesis
+    ('chain', 4, (3, 4, 2), 1)
     """
 
     name: str

@@ -91,6 +91,16 @@ def save_problem(problem, path):
     InvalidInputError
         If ``problem`` is not a :class:`Problem`, its name or description holds a NUL
         character, or its ``params`` are not JSON-serialisable.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from gbs_theory.domains import chain_world
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "chain.npz"
+    >>> save_problem(chain_world(4, true_boundary=2), path).name
+    'chain.npz'
+    >>> load_problem(path).hypotheses.n_hypotheses
+    3
     """
     owner = "save_problem"
     if not isinstance(problem, Problem):
@@ -155,6 +165,15 @@ def load_problem(path):
         If the file is missing or not a readable ``.npz``, is of another format or
         version, misses a field or holds an unknown one, a field has the wrong type, or
         the arrays fail the constructors' validation (their message, after the path).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from gbs_theory.domains import chain_world
+    >>> path = save_problem(chain_world(4, true_boundary=2), pathlib.Path(tempfile.mkdtemp()) / "chain.npz")
+    >>> q = load_problem(path)
+    >>> q.name, q.true_hypothesis
+    ('chain', 1)
     """
     path = Path(path)
     if not path.is_file():

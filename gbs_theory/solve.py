@@ -37,6 +37,13 @@ def as_state_action_rewards(mdp, rewards, owner="q_values"):
     -------
     ndarray of shape (K, X, A)
         A read-only broadcast view for state rewards, a copy otherwise.
+
+    Examples
+    --------
+    >>> from gbs_theory.mdp import FiniteMDP
+    >>> mdp = FiniteMDP.from_next_state([[0, 1], [0, 1]], gamma=0.5)
+    >>> as_state_action_rewards(mdp, [[0.0, 1.0]]).tolist()  # state rewards (K, X) broadcast over actions
+    [[[0.0, 0.0], [1.0, 1.0]]]
     """
     if not isinstance(mdp, FiniteMDP):
         fail("mdp", owner, "be a FiniteMDP", f"an object of type {type(mdp).__name__}")
@@ -100,6 +107,14 @@ def q_values(mdp, rewards, *, rtol=1e-12, max_iter=10_000):
     -----
     ConvergenceWarning
         If ``max_iter`` rounds did not reach a stable policy.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gbs_theory.mdp import FiniteMDP
+    >>> mdp = FiniteMDP.from_next_state([[0, 1], [0, 1]], gamma=0.5)
+    >>> q_values(mdp, np.array([[[0.0, 0.0], [1.0, 1.0]]])).round(6).tolist()
+    [[[0.5, 1.0], [1.5, 2.0]]]
     """
     R = as_state_action_rewards(mdp, rewards)
     rtol = check_scalar(rtol, "rtol", "q_values", low=0.0)
@@ -147,6 +162,14 @@ def solve_optimal_sets(mdp, rewards, *, atol=1e-9, rtol=1e-9, pi_rtol=1e-12, max
     -----
     ConvergenceWarning
         If ``max_iter`` rounds did not reach a stable policy.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gbs_theory.mdp import FiniteMDP
+    >>> mdp = FiniteMDP.from_next_state([[0, 1], [0, 1]], gamma=0.5)
+    >>> solve_optimal_sets(mdp, np.array([[[0.0, 0.0], [1.0, 1.0]]])).tolist()
+    [[[False, True], [False, True]]]
     """
     owner = "solve_optimal_sets"
     R = as_state_action_rewards(mdp, rewards, owner=owner)
@@ -196,6 +219,15 @@ def bellman_residual(mdp, rewards, Q):
     Returns
     -------
     ndarray of shape (K,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gbs_theory.mdp import FiniteMDP
+    >>> mdp = FiniteMDP.from_next_state([[0, 1], [0, 1]], gamma=0.5)
+    >>> r = np.array([[[0.0, 0.0], [1.0, 1.0]]])  # (K, X, A): 1 in state 1
+    >>> float(bellman_residual(mdp, r, q_values(mdp, r))[0]) < 1e-9
+    True
     """
     R = as_state_action_rewards(mdp, rewards, owner="bellman_residual")
     Q = check_finite(check_array(Q, "Q", "bellman_residual", shape=R.shape), "Q", "bellman_residual")
@@ -221,6 +253,12 @@ def optimal_action_sets(Q, *, atol=1e-9, rtol=1e-9):
     -------
     ndarray of bool, same shape as ``Q``
         Never has an empty set: the maximiser is always optimal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> optimal_action_sets(np.array([[[1.0, 2.0], [3.0, 3.0]]])).tolist()
+    [[[False, True], [True, True]]]
     """
     Q = check_array(Q, "Q", "optimal_action_sets", ndim=(2, 3))
     check_finite(Q, "Q", "optimal_action_sets")

@@ -93,6 +93,13 @@ class Summary:
     odds_stderr : ndarray of shape (S + 1,) or None
         Its standard error, ``std(C_t, ddof=1) / sqrt(n_trials)``; ``inf`` where the mean
         is, NaN with a single trial.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = summarize(np.array([[False, True], [False, True]]), np.ones((2, 2)), np.zeros((2, 2)))
+    >>> s.steps.tolist(), s.error_rate.tolist(), round(float(s.error_high[1]), 4)
+    ([0, 1], [1.0, 0.0], 0.6576)
     """
 
     n_trials: int
@@ -151,6 +158,13 @@ def summarize(map_correct, accuracy, value_loss, confidence=0.95, *, log_p_true=
     Returns
     -------
     Summary
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = summarize(np.array([[False, True], [True, True]]), np.ones((2, 2)), np.zeros((2, 2)))
+    >>> s.n_trials, s.error_rate.tolist()
+    (2, [0.5, 0.0])
     """
     owner = "summarize"
     map_correct = check_array(map_correct, "map_correct", owner, ndim=2, dtype=bool)

@@ -177,6 +177,15 @@ class WorstStep:
         MILPs solved.
     seconds : float
         Wall time.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> from gbs_theory.strategies import GBS
+    >>> pr = chain_world(3, true_boundary=1, beta_star=0.1, beta_hat=0.2)
+    >>> res = worst_step(pr.hypotheses, pr.noise, pr.true_hypothesis, GBS(version=2))
+    >>> res.rate, res.rule, res.gap
+    (Fraction(3, 8), 'alg2', 0.0)
     """
 
     rate: Fraction
@@ -214,6 +223,13 @@ def rule_of(hs, strategy):
     ------
     InvalidInputError
         For a strategy no MILP expresses (see the module notes).
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> from gbs_theory.strategies import GBS
+    >>> rule_of(chain_world(4, true_boundary=2).hypotheses, GBS(version=2))
+    ('alg2', None, ())
     """
     r = _rule(hs, strategy)
     return r.name, r.c_star, r.fixed

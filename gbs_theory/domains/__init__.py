@@ -68,6 +68,11 @@ def get_domain(name):
         If ``name`` is neither, or names an unregistered Gymnasium environment.
     OptionalDependencyError
         For a ``"gymnasium:"`` name when gymnasium is not installed.
+
+    Examples
+    --------
+    >>> get_domain("chain") is chain_world, get_domain("gymnasium:FrozenLake-v1")(rng=0, n_rewards=5).mdp.n_states
+    (True, 16)
     """
     from .._validation import fail
 

@@ -52,6 +52,12 @@ class RewardSample:
         ``p_0(r_k)``, proportional to :func:`sparsity_level`; sums to 1.
     true_index : int
         Row of r* in ``rewards``.
+
+    Examples
+    --------
+    >>> s = sample_rewards([0.0, 0.0, 1.0], n_rewards=4, rng=0)
+    >>> s.rewards.shape, s.true_index in range(4), round(float(s.prior.sum()), 6)
+    ((4, 3), True, 1.0)
     """
 
     rewards: np.ndarray

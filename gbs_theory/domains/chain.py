@@ -32,6 +32,11 @@ def chain_rewards(n_states):
     """The state-action rewards of every interior threshold, shape (n - 1, X, 2).
 
     Row ``b - 1`` is the reward of boundary ``b``.
+
+    Examples
+    --------
+    >>> chain_rewards(3).tolist()  # thresholds b = 1, 2 over states 0..2, actions (left, right)
+    [[[0.0, 1.0], [1.0, 0.0], [1.0, 0.0]], [[0.0, 1.0], [0.0, 1.0], [1.0, 0.0]]]
     """
     x = np.arange(n_states)[None, :]
     b = np.arange(1, n_states)[:, None]

@@ -60,6 +60,12 @@ def driver_mdp(n_slots=15, gamma=0.95):
         Built with :meth:`FiniteMDP.from_next_state`; ``next_state[x, a]`` is
         ``(a, advance(d_1), advance(d_2), advance(d_3))`` with
         ``advance(d) = d - 1 if d > 0 else n_slots - 1``.
+
+    Examples
+    --------
+    >>> mdp = driver_mdp(n_slots=2)
+    >>> mdp.n_states, mdp.n_actions, mdp.is_deterministic
+    (40, 5, True)
     """
     n_slots = check_scalar(n_slots, "n_slots", "driver_mdp", kind=numbers.Integral, low=2)
     _, d = _state_grid(n_slots)
@@ -74,6 +80,11 @@ def driver_reward(n_slots=15):
 
     ``-10`` if ``x`` is a crash, ``-1`` if ``x`` is on a shoulder, ``-0.1`` if ``a``
     changes lane; the three penalties add up.
+
+    Examples
+    --------
+    >>> driver_reward(n_slots=2).shape
+    (40, 5)
     """
     n_slots = check_scalar(n_slots, "n_slots", "driver_reward", kind=numbers.Integral, low=2)
     lane, d = _state_grid(n_slots)
@@ -108,6 +119,12 @@ def driver(*, rng=None, n_slots=15, n_rewards=500, gamma=0.95, gamma_star=0.9, s
     Returns
     -------
     Problem
+
+    Examples
+    --------
+    >>> p = driver(rng=0, n_slots=2, n_rewards=10)
+    >>> p.mdp.n_states, p.rewards.shape[0]
+    (40, 10)
     """
     gen = as_generator(rng)
     mdp = driver_mdp(n_slots, gamma)

@@ -50,7 +50,13 @@ DIRECTIONS = np.array([[-1, 0], [0, 1], [1, 0], [0, -1]])
 
 
 def grid_coordinates(n_rows, n_cols):
-    """``(row, col)`` of every state, two int arrays of shape (n_rows * n_cols,)."""
+    """``(row, col)`` of every state, two int arrays of shape (n_rows * n_cols,).
+
+    Examples
+    --------
+    >>> [c.tolist() for c in grid_coordinates(2, 3)]
+    [[0, 0, 0, 1, 1, 1], [0, 1, 2, 0, 1, 2]]
+    """
     return np.divmod(np.arange(n_rows * n_cols), n_cols)
 
 
@@ -67,6 +73,11 @@ def grid_moves(n_rows, n_cols, distance=1):
     -------
     ndarray of int64, shape (X, 4)
         ``next_state[x, a]``.
+
+    Examples
+    --------
+    >>> grid_moves(2, 2).tolist()  # next_state[a, x], actions UP, RIGHT, DOWN, LEFT
+    [[0, 1, 2, 0], [1, 1, 3, 0], [0, 3, 2, 2], [1, 3, 3, 2]]
     """
     row, col = grid_coordinates(n_rows, n_cols)
     r = np.clip(row[:, None] + distance * DIRECTIONS[None, :, 0], 0, n_rows - 1)
@@ -88,6 +99,12 @@ def goal_distances(goals, n_rows, n_cols):
     ndarray of float64, shape (K, X)
         ``min_{g : goals[k, g]} |row(x) - row(g)| + |col(x) - col(g)|``; the grid has no walls,
         so this is also the number of moves to the nearest goal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> goal_distances(np.array([[True, False, False, False]]), 2, 2).tolist()  # goal at the top left
+    [[0.0, 1.0, 1.0, 2.0]]
     """
     row, col = grid_coordinates(n_rows, n_cols)
     d = np.abs(row[:, None] - row[None, :]) + np.abs(col[:, None] - col[None, :])
@@ -119,6 +136,12 @@ def grid_world(*, rng=None, n_cols=19, n_rows=10, n_rewards=500, shaped=False, g
     -------
     Problem
         ``true_reward`` of shape (X,).
+
+    Examples
+    --------
+    >>> p = grid_world(rng=0, n_cols=3, n_rows=2, n_rewards=10)
+    >>> p.mdp.n_states, p.mdp.n_actions, p.rewards.shape[0]
+    (6, 4, 10)
     """
     owner = "grid_world"
     n_cols = check_scalar(n_cols, "n_cols", owner, kind=numbers.Integral, low=2)

@@ -66,6 +66,11 @@ def make_gymnasium(env_id, owner="make_gymnasium", **make_kwargs):
         If gymnasium is not installed (the message names the ``gym`` extra).
     InvalidInputError
         If ``env_id`` is not registered, or Gymnasium refuses ``make_kwargs``.
+
+    Examples
+    --------
+    >>> int(make_gymnasium("FrozenLake-v1").unwrapped.observation_space.n)
+    16
     """
     gymnasium = _gymnasium(owner)
     _check_registered(gymnasium, env_id, owner)
@@ -149,6 +154,12 @@ def gymnasium_domain(env_id):
     """The constructor of the domain ``"gymnasium:<env_id>"``: :func:`gymnasium_env` with ``env_id`` bound.
 
     Checks, before anything is built, that gymnasium is installed and ``env_id`` registered.
+
+    Examples
+    --------
+    >>> make = gymnasium_domain("FrozenLake-v1")
+    >>> make(rng=0, n_rewards=5).mdp.n_states
+    16
     """
     _check_registered(_gymnasium("get_domain"), env_id, "get_domain", name="name")
     constructor = functools.partial(gymnasium_env, env_id)

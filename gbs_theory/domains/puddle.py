@@ -45,7 +45,14 @@ PUDDLE_RADIUS = 0.1
 
 
 def puddle_mdp(n=20, gamma=0.95):
-    """The stochastic puddle-world MDP on an ``n x n`` grid, one sparse ``P[a]`` per action."""
+    """The stochastic puddle-world MDP on an ``n x n`` grid, one sparse ``P[a]`` per action.
+
+    Examples
+    --------
+    >>> mdp = puddle_mdp(n=3)
+    >>> mdp.n_states, mdp.n_actions
+    (9, 4)
+    """
     n = check_scalar(n, "n", "puddle_mdp", kind=numbers.Integral, low=2)
     X = n * n
     rows = np.arange(X)
@@ -65,7 +72,14 @@ def _distance_to_segment(points, start, end):
 
 
 def puddle_reward(n=20):
-    """The true state reward r* (X,): puddle penalties in (-1, 0], +1 in the top-right cell."""
+    """The true state reward r* (X,): puddle penalties in (-1, 0], +1 in the top-right cell.
+
+    Examples
+    --------
+    >>> r = puddle_reward(n=4)
+    >>> r.shape, float(r.max())
+    ((16,), 1.0)
+    """
     n = check_scalar(n, "n", "puddle_reward", kind=numbers.Integral, low=2)
     row, col = grid_coordinates(n, n)
     centres = np.stack([(col + 0.5) / n, 1.0 - (row + 0.5) / n], axis=1)
@@ -97,6 +111,12 @@ def puddle_world(*, rng=None, n=20, n_rewards=500, gamma=0.95, gamma_star=0.9, s
     Returns
     -------
     Problem
+
+    Examples
+    --------
+    >>> p = puddle_world(rng=0, n=4, n_rewards=10)
+    >>> p.mdp.n_states, p.mdp.n_actions, p.mdp.is_deterministic
+    (16, 4, False)
     """
     gen = as_generator(rng)
     mdp = puddle_mdp(n, gamma)

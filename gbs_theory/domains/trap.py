@@ -70,6 +70,12 @@ def trap_mdp(room=10, gamma=0.95):
     room : int, default 10
         Side of a room (at least 2, so that doors and bottom-left exits exist).
     gamma : float, default 0.95
+
+    Examples
+    --------
+    >>> mdp = trap_mdp(room=2)
+    >>> mdp.n_states, mdp.n_actions
+    (36, 4)
     """
     room = check_scalar(room, "room", "trap_mdp", kind=numbers.Integral, low=2)
     is_trap = np.zeros((N_ROOMS, N_ROOMS), dtype=bool)
@@ -99,6 +105,12 @@ def trap_world(*, rng=None, room=10, n_rewards=500, gamma=0.95, gamma_star=0.9, 
     Returns
     -------
     Problem
+
+    Examples
+    --------
+    >>> p = trap_world(rng=0, room=2, n_rewards=10)
+    >>> p.mdp.n_states, p.mdp.is_deterministic
+    (36, True)
     """
     gen = as_generator(rng)
     mdp = trap_mdp(room, gamma)

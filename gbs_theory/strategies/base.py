@@ -42,6 +42,13 @@ class Queries:
         whose strategy has stopped.
     reward : ndarray of bool, shape (T,)
         Whether each query asks for a reward (else for an action).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> q = Queries(index=np.array([0, STOP]), reward=np.array([False, False]))
+    >>> q.index.tolist()
+    [0, -1]
     """
 
     index: np.ndarray
@@ -49,7 +56,13 @@ class Queries:
 
 
 class Query(NamedTuple):
-    """One query: ``index`` (cell, state or :data:`STOP`) and whether it asks for a ``reward``."""
+    """One query: ``index`` (cell, state or :data:`STOP`) and whether it asks for a ``reward``.
+
+    Examples
+    --------
+    >>> Query(index=2, reward=False)
+    Query(index=2, reward=False)
+    """
 
     index: int
     reward: bool
@@ -60,6 +73,15 @@ class QueryStrategy(abc.ABC):
 
     Subclasses implement :meth:`select_batch`; those that need more than the belief
     (the MDP, the rewards, the noise) get it in :meth:`bind`.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.belief import Belief
+    >>> from gbs_theory.strategies import GBS
+    >>> isinstance(GBS(), QueryStrategy), GBS(tie="first").select(Belief(p.hypotheses), rng=0)
+    (True, Query(index=1, reward=False))
     """
 
     #: What the strategy asks for: ``"action"``, ``"reward"`` or ``"both"``.
@@ -109,7 +131,14 @@ class QueryStrategy(abc.ABC):
 
 
 def uniforms(rngs, n):
-    """``n`` uniforms from each generator, shape (T, n)."""
+    """``n`` uniforms from each generator, shape (T, n).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> uniforms([np.random.default_rng(0), np.random.default_rng(1)], 3).shape
+    (2, 3)
+    """
     return np.stack([g.random(n) for g in rngs]) if len(rngs) else np.empty((0, n))
 
 
@@ -119,6 +148,12 @@ def choose(mask, u):
     Rows without a true entry give 0; ``u`` has shape (T,). One ``flatnonzero`` per row:
     when most entries tie (a concentrated posterior makes ``W = 1`` everywhere) this is
     several times faster than a cumulative count over the whole array.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> choose(np.array([[True, False, True], [False, True, False]]), np.array([0.9, 0.1])).tolist()
+    [2, 1]
     """
     count = np.count_nonzero(mask, axis=1)
     k = np.minimum((u * count).astype(np.int64), np.maximum(count - 1, 0))
@@ -129,7 +164,14 @@ def choose(mask, u):
 
 
 def tied_choice(mask, u, tie):
-    """Pick among the true entries of each row of ``mask``: uniformly (``tie="random"``) or the first."""
+    """Pick among the true entries of each row of ``mask``: uniformly (``tie="random"``) or the first.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> tied_choice(np.array([[False, True, True]]), np.array([0.9]), "first").tolist()
+    [1]
+    """
     return choose(mask, u) if tie == "random" else np.argmax(mask, axis=1)
 
 

@@ -81,6 +81,13 @@ def hypothesis_rewards(problem):
     Action answers cannot tell merged rewards apart, so after any number of them the
     posterior inside a merged group is still the prior's, and this mean is exactly the
     group's contribution to the posterior mean reward.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> hypothesis_rewards(p).shape  # (K, X, A)
+    (3, 4, 2)
     """
     if not isinstance(problem, Problem):
         fail("problem", "hypothesis_rewards", "be a Problem", f"an object of type {type(problem).__name__}")
@@ -109,6 +116,14 @@ class EMG(QueryStrategy):
     tie : {"random", "first"}, default "random"
         Which cell among those within ``atol`` of the largest gain.
     atol : float
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.belief import Belief
+    >>> EMG(tie="first").bind(p, p.noise).select(Belief(p.hypotheses), rng=0)
+    Query(index=1, reward=False)
     """
 
     mdp: FiniteMDP = None

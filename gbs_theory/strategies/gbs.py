@@ -32,7 +32,14 @@ _C_STAR = weakref.WeakKeyDictionary()
 
 
 def argmin_cells(W, u, tie="random", atol=TIE_ATOL):
-    """A cell of ``argmin_i W`` per row, ties (within ``atol``) broken by ``tie``; W (T, N), u (T,)."""
+    """A cell of ``argmin_i W`` per row, ties (within ``atol``) broken by ``tie``; W (T, N), u (T,).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> argmin_cells(np.array([[0.5, 0.0, 0.0]]), np.array([0.0]), tie="first").tolist()
+    [1]
+    """
     return tied_choice(W <= W.min(axis=1, keepdims=True) + atol, u, tie)
 
 
@@ -43,6 +50,12 @@ def one_neighbour_pairs(hs):
     -------
     ndarray of int64, shape (E, 2)
         The pairs ``(i, j)``, ``i < j``, sorted; cached per space.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> one_neighbour_pairs(chain_world(4, true_boundary=2).hypotheses).tolist()
+    [[0, 1], [1, 2], [2, 3]]
     """
     if hs not in _PAIRS:
         from ..neighborhood import neighbor_graph

@@ -50,6 +50,12 @@ def vote_entropy(votes, normalised=False):
 
     With ``normalised``, of ``v / s`` with ``s = sum_a v``: ``log s - (1 / s) sum_a v log v``.
     Computed in the ``(T, A, N)`` layout of :func:`~gbs_theory.belief.action_mass`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> (vote_entropy(np.array([[[0.5, 0.5], [1.0, 0.0]]])).round(4) + 0.0).tolist()
+    [[0.6931, 0.0]]
     """
     n = votes.transpose(0, 2, 1)
     total = np.zeros((n.shape[0], n.shape[2]), dtype=n.dtype)
@@ -82,6 +88,15 @@ class IQBC(QueryStrategy):
     atol : float
     dtype : numpy dtype, default float32
         Precision of the vote product.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.belief import Belief
+    >>> q = IQBC().bind(p, p.noise).select(Belief(p.hypotheses), rng=0)
+    >>> q.reward, 0 <= q.index < p.hypotheses.n_cells
+    (False, True)
     """
 
     committee: str = "posterior"

@@ -26,6 +26,15 @@ class RandomQueries(QueryStrategy):
         Draw action queries uniformly over the states (as random sampling of
         demonstrations does; a large cell is then asked about more often) or over the
         cells. Reward queries are always drawn over the states.
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> p = chain_world(4, true_boundary=2)
+    >>> from gbs_theory.belief import Belief
+    >>> q = RandomQueries().bind(p, p.noise).select(Belief(p.hypotheses), rng=0)
+    >>> q.reward, 0 <= q.index < p.mdp.n_states
+    (False, True)
     """
 
     feedback: str = "action"

@@ -72,7 +72,15 @@ _CRITERIA = ("information", "group_information", "fisher", "between")
 
 
 def optimal_set_patterns(hs):
-    """A dense label of each optimal set ``A_h([x]_i)``: equal sets, equal labels; (K, N) int64, cached."""
+    """A dense label of each optimal set ``A_h([x]_i)``: equal sets, equal labels; (K, N) int64, cached.
+
+    Examples
+    --------
+    >>> from gbs_theory.hypotheses import HypothesisSpace
+    >>> hs = HypothesisSpace.from_signs([[[1, -1], [1, -1]], [[1, -1], [-1, 1]]])
+    >>> optimal_set_patterns(hs).tolist()
+    [[1, 1], [1, 0]]
+    """
     if hs not in _PATTERNS:
         bits = np.packbits(hs.signs > 0, axis=2).reshape(hs.n_hypotheses * hs.n_cells, -1)
         _, label = np.unique(bits, axis=0, return_inverse=True)
@@ -96,6 +104,13 @@ def group_separation(p, groups, rewards, sigma_hat, criterion="fisher"):
     Returns
     -------
     ndarray of shape (T, X)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> sep = group_separation(np.array([[0.5, 0.5]]), np.array([[0, 1]]), np.array([[0.0, 1.0], [1.0, 1.0]]), 1.0)
+    >>> sep.shape, bool(sep[0, 0] > sep[0, 1])  # state 0 separates the two groups, state 1 does not
+    ((1, 2), True)
     """
     G = int(groups.max()) + 1
     weighted = p[:, :, None] * (groups[:, :, None] == np.arange(G))
@@ -139,6 +154,13 @@ def answer_information(p, groups, rewards, sigma_hat, step=0.25, tails=6.0):
     -------
     ndarray of float64, shape (T, X)
         Non-negative (up to the quadrature error), at most ``log G`` (or ``H(u)``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> info = answer_information(np.array([[0.5, 0.5]]), np.array([[0, 1]]), np.array([[0.0, 1.0], [1.0, 1.0]]), 1.0)
+    >>> info.shape, bool(info[0, 0] > info[0, 1])  # state 0 separates the rewards, state 1 does not
+    ((1, 2), True)
     """
     T, K = p.shape
     X = rewards.shape[1]
@@ -188,6 +210,17 @@ class RewardQueries(QueryStrategy):
         Ties in ``argmin W`` and in the separation (within ``atol``).
     atol : float
     dtype : numpy dtype, default float32
+
+    Examples
+    --------
+    >>> from gbs_theory.belief import Belief
+    >>> from gbs_theory.mdp import FiniteMDP
+    >>> from gbs_theory.problem import make_problem
+    >>> mdp = FiniteMDP.from_next_state([[0, 1], [0, 1]], gamma=0.5)  # action a leads to state a
+    >>> p = make_problem("two-states", mdp, [[0.0, 1.0], [1.0, 0.0]], true_reward_index=0)
+    >>> rq = RewardQueries(tie="first").bind(p, p.noise, sigma_hat=1.0)
+    >>> rq.select(Belief(p.hypotheses, rewards=p.rewards), rng=0)
+    Query(index=0, reward=True)
     """
 
     criterion: str = "information"
