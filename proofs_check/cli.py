@@ -108,6 +108,13 @@ def verdict_records(results, errors, files=None):
     """The content of ``verdicts.json``: one object per result (no timings), then one per check that could not run.
 
     ``files`` maps a result id to its witness file names (default: ``witnesses/<witness id>.json``).
+
+    Examples
+    --------
+    >>> from proofs_check.registry import run_checks
+    >>> results, errors = run_checks(("eq9",), budget=200, seed=0)
+    >>> [(r["id"], r["verdict"]) for r in verdict_records(results, errors)]
+    [('eq9', 'holds after repair')]
     """
     records = [{**r.to_dict(), "witness_files": (files or {}).get(r.id, [f"witnesses/{w}.json" for w in r.witness_ids])}
                for r in results.values()]

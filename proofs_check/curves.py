@@ -27,7 +27,18 @@ def rate(inst, c_star, statement="theorem2"):
 
 
 def bounds_at(inst, lam, t):
-    """``(|H| (1 - lambda)^t, C_0 (1 - lambda)^t)``."""
+    """``(|H| (1 - lambda)^t, C_0 (1 - lambda)^t)``.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> from proofs_check.exact import Instance
+    >>> L, R = (1, -1), (-1, 1)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 4), F(3, 4)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> bounds_at(inst, F(1, 2), 1)  # (|H| / 2, C_0 / 2) with C_0 = 3
+    (Fraction(1, 1), Fraction(3, 2))
+    """
     decay = (1 - lam) ** t
     p0 = inst.prior[inst.true]
     return inst.K * decay, (1 - p0) / p0 * decay
@@ -35,7 +46,18 @@ def bounds_at(inst, lam, t):
 
 def bound_gaps(inst, lam, P, proved, tol):
     """``bound(t) - P[t]`` for t = 0, ..., len(P) - 1 (the C_0 form when ``proved``), and the
-    first ``t`` where it is below ``-tol`` (``None`` when the bound holds throughout)."""
+    first ``t`` where it is below ``-tol`` (``None`` when the bound holds throughout).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> from proofs_check.exact import Instance
+    >>> L, R = (1, -1), (-1, 1)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> bound_gaps(inst, F(1, 2), [F(1, 2), F(1, 4)], True, 0)  # bound C_0 (1/2)^t with C_0 = 1
+    ([Fraction(1, 2), Fraction(1, 4)], None)
+    """
     gaps = [bounds_at(inst, lam, t)[proved] - P[t] for t in range(len(P))]
     return gaps, next((t for t, g in enumerate(gaps) if g < -tol), None)
 

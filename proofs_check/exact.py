@@ -66,6 +66,15 @@ class Instance:
         Noise values, constant over cells.
     model : {"per_action", "aggregated"}
         The expert's model (update (6) or (10)); the learner's update is the same formula.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> L, R = (1, -1), (-1, 1)  # h(x, a) for the actions (left, right)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> inst.K, inst.N, inst.A, Instance.from_json(inst.to_json()) == inst
+    (2, 3, 2, True)
     """
 
     signs: tuple
@@ -195,14 +204,31 @@ def answer_probs(inst, i):
 
 
 def posterior(inst, p, i, a):
-    """Update (6)/(10) of ``p`` after answer ``a`` in cell ``i``."""
+    """Update (6)/(10) of ``p`` after answer ``a`` in cell ``i``.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> L, R = (1, -1), (-1, 1)  # h(x, a) for the actions (left, right)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> posterior(inst, inst.prior, 1, 0)  # cell 1 answered "left"
+    (Fraction(4, 5), Fraction(1, 5))
+    """
     w = [p[k] * (inst.gamma_hat if inst.signs[k][i][a] > 0 else inst.beta_hat) for k in range(inst.K)]
     z = sum(w)
     return tuple(v / z for v in w)
 
 
 def odds(p, true):
-    """``C = (1 - p(h*)) / p(h*)`` (Lemma 2)."""
+    """``C = (1 - p(h*)) / p(h*)`` (Lemma 2).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> odds((F(1, 4), F(3, 4)), 0)
+    Fraction(3, 1)
+    """
     return (1 - p[true]) / p[true]
 
 
@@ -213,7 +239,17 @@ def expected_next(inst, p, i, fn=None):
 
 
 def one_step_ratio(inst, p, option):
-    """``E[C_{t+1} | F_t] / C_t`` for a query distribution ``option`` = ((cell, prob), ...)."""
+    """``E[C_{t+1} | F_t] / C_t`` for a query distribution ``option`` = ((cell, prob), ...).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> L, R = (1, -1), (-1, 1)  # h(x, a) for the actions (left, right)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> one_step_ratio(inst, inst.prior, ((1, F(1)),))  # query cell 1, where the two disagree
+    Fraction(5, 8)
+    """
     return sum(q * expected_next(inst, p, i) for i, q in option) / odds(p, inst.true)
 
 
@@ -223,7 +259,14 @@ def epsilon_eq9(gs, bs, gh, bh):
 
 
 def epsilon_closed_form(bs, bh, gh):
-    """Claim 2's closed form ``(gammahat - betahat)(betahat - beta*)/(gammahat betahat)``."""
+    """Claim 2's closed form ``(gammahat - betahat)(betahat - beta*)/(gammahat betahat)``.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> epsilon_closed_form(F(1, 10), F(1, 5), F(4, 5))  # (gammahat - betahat)(betahat - beta*)/(gammahat betahat)
+    Fraction(3, 8)
+    """
     return (gh - bh) * (bh - bs) / (gh * bh)
 
 
@@ -328,6 +371,17 @@ def run_distribution(inst, rule, horizon, *, c_star=None, c_hat=None, tie="unifo
     dict
         ``{(key, stopped, tracked_so_far): probability}`` at each t (``key`` gives the
         posterior through the prior).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> L, R = (1, -1), (-1, 1)  # h(x, a) for the actions (left, right)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> c_star = coherence_exact(inst.signs)[1][1]
+    >>> dist = list(run_distribution(inst, "alg1_repaired", 3, c_star=c_star))
+    >>> [error_probability(inst, d) for d in dist]
+    [Fraction(1, 1), Fraction(11, 20), Fraction(139, 400), Fraction(949, 4000)]
     """
     counts = neighbour_counts(inst.signs)
     one = Fraction(1) if inst.tol == 0 else 1.0
@@ -372,6 +426,16 @@ def error_probability(inst, dist, event=None):
 
     ``event(p, stopped, tracked) -> bool``; by default ``h_t != h*`` where a tie for the
     maximum counts as an error (the bound must hold whatever the tie rule).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> L, R = (1, -1), (-1, 1)  # h(x, a) for the actions (left, right)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> first = next(run_distribution(inst, "alg2", 0))
+    >>> error_probability(inst, first)  # at t = 0 the two are tied, and a tie counts as an error
+    Fraction(1, 1)
     """
     event = event or (lambda p, stopped, ok: map_is_wrong(p, inst.true, inst.tol))
     total = 0
@@ -455,6 +519,16 @@ def coherence_exact(signs):
     per_action : list of GameValue
     c_star : (Fraction, Fraction)
         ``(lower, upper)`` bounds on c*.
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> L, R = (1, -1), (-1, 1)  # h(x, a) for the actions (left, right)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> per_action, c_star = coherence_exact(inst.signs)
+    >>> c_star  # (lower, upper)
+    (Fraction(-1, 1), Fraction(-1, 1))
     """
     K, N, A = len(signs), len(signs[0]), len(signs[0][0])
     per_action = [game_value([[signs[k][i][a] for i in range(N)] for k in range(K)]) for a in range(A)]

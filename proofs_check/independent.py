@@ -102,6 +102,13 @@ def recompute(kind, instance):
     ValueError
         For an unknown ``kind`` (the message lists the known ones), or an instance that does
         not meet the premises its kind needs.
+
+    Examples
+    --------
+    >>> data = {"signs": [[[1, -1]], [[-1, 1]]], "prior": ["1/2", "1/2"], "true": 1, "model": "per_action",
+    ...         "gamma_star": "37/60", "beta_star": "23/60", "gamma_hat": "8/15", "beta_hat": "7/15", "cell": 0}
+    >>> recompute("eta_printed_factor", data)
+    (Fraction(443, 448), Fraction(123, 128), '==')
     """
     if kind not in _KINDS:
         raise ValueError(f"Unknown witness kind {kind!r}; the known kinds are {', '.join(sorted(_KINDS))}.")
@@ -116,6 +123,14 @@ class Space:
 
     Built from the JSON data of a witness (see the module docstring); the prior must be a
     probability vector and every ``(h, cell)`` must have an optimal action.
+
+    Examples
+    --------
+    >>> data = {"signs": [[[1, -1]], [[-1, 1]]], "prior": ["1/2", "1/2"], "true": 1, "model": "per_action",
+    ...         "gamma_star": "37/60", "beta_star": "23/60", "gamma_hat": "8/15", "beta_hat": "7/15", "cell": 0}
+    >>> sp = Space(data)
+    >>> sp.prior, sp.true
+    ((Fraction(1, 2), Fraction(1, 2)), 1)
     """
 
     def __init__(self, data):

@@ -94,6 +94,12 @@ def beta_ranges(region, m):
 
     Returns ``(bs_range, bh_range)``: ``bs_range = (lo, hi)`` inclusive, and
     ``bh_range(bs) = (lo, hi)`` inclusive, which depends on the drawn ``beta*``.
+
+    Examples
+    --------
+    >>> bs_range, bh_range = beta_ranges("strict", 2)  # in 60ths: beta* < betahat < 1/2
+    >>> bs_range, bh_range(6)
+    ((0, 28), (7, 29))
     """
     D = DENOMINATOR
     top = D // m                       # betahat = 1/m
@@ -124,7 +130,15 @@ def random_betas(rng, region, m):
 
 
 def random_instance(rng, *, region="repaired", prior="random", model="per_action", **sign_kwargs):
-    """A random :class:`Instance` with rational prior and noise in ``region``."""
+    """A random :class:`Instance` with rational prior and noise in ``region``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> inst = random_instance(np.random.default_rng(0), region="repaired")
+    >>> inst.K >= 2, inst.beta_star <= inst.beta_hat <= Fraction(1, inst.A)
+    (True, True)
+    """
     signs = random_signs(rng, **sign_kwargs)
     K, m = len(signs), len(signs[0][0])
     bs, bh = random_betas(rng, region, m if model == "per_action" else 2)

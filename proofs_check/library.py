@@ -11,7 +11,13 @@ __all__ = ["module", "missing_note"]
 
 
 def module(name):
-    """``gbs_theory.<name>``, or None when that module does not exist."""
+    """``gbs_theory.<name>``, or None when that module does not exist.
+
+    Examples
+    --------
+    >>> module("coherence").__name__, module("no_such_module")
+    ('gbs_theory.coherence', None)
+    """
     full = f"gbs_theory.{name}"
     try:
         return importlib.import_module(full)

@@ -76,7 +76,13 @@ def _ids(ids):
 
 
 def needed(ids):
-    """The search checks that ``ids`` need, in :data:`SEARCHES` order."""
+    """The search checks that ``ids`` need, in :data:`SEARCHES` order.
+
+    Examples
+    --------
+    >>> needed(("claim2", "corollary1"))
+    ['theorem2', 'eq9']
+    """
     want = set()
     for cid in _ids(ids):
         want.update(DERIVED[cid][0] if cid in DERIVED else (cid,))
@@ -84,7 +90,13 @@ def needed(ids):
 
 
 def budgets(ids, budget):
-    """``{search id: instances}``: ``budget`` split over the searches ``ids`` need, by :data:`WEIGHTS`."""
+    """``{search id: instances}``: ``budget`` split over the searches ``ids`` need, by :data:`WEIGHTS`.
+
+    Examples
+    --------
+    >>> budgets(("claim2", "lemma1"), 100)
+    {'lemma1': 6, 'eq9': 94}
+    """
     searches = needed(ids)
     return dict(zip(searches, split(check_budget(budget, "run_checks"), [WEIGHTS[s] for s in searches])))
 
@@ -132,6 +144,12 @@ def run_checks(ids=IDS, budget=DEFAULT_BUDGET, seed=0, on_result=None, max_secon
     InvalidInputError
         For an unknown id, a budget that is not a non-negative integer, a negative or
         non-integer seed, or a ``max_seconds`` that is not a positive finite number.
+
+    Examples
+    --------
+    >>> results, errors = run_checks(("eq9", "claim2"), budget=200, seed=0)
+    >>> results["eq9"].verdict, results["eq9"].instances, results["claim2"].verdict, errors
+    ('holds after repair', 200, 'holds', {})
     """
     ids = _ids(ids)
     shares = budgets(ids, budget)

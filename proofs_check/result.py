@@ -200,6 +200,11 @@ def verdict_of(printed_ok, repaired_ok=None, reason=None):
     """The verdict from whether the printed form and (if tested) the repaired form held.
 
     ``reason`` (from :func:`shortfall`) makes it ``not settled`` whatever the rest says.
+
+    Examples
+    --------
+    >>> verdict_of(True), verdict_of(False, True), verdict_of(False, False), verdict_of(True, reason="too few.")
+    ('holds', 'holds after repair', 'violated', 'not settled')
     """
     if reason is not None:
         return NOT_SETTLED

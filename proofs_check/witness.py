@@ -40,7 +40,13 @@ def _evaluators():
 
 
 def kinds():
-    """Every kind of witness, sorted."""
+    """Every kind of witness, sorted.
+
+    Examples
+    --------
+    >>> "eta_printed_factor" in kinds(), kinds() == sorted(kinds())
+    (True, True)
+    """
     return sorted(_evaluators())
 
 
@@ -76,6 +82,14 @@ def make_witness(kind, description, instance):
     SolverError
         If the check's evaluator and the independent one (:mod:`proofs_check.independent`)
         disagree on either side or on the relation: such a witness is never reported.
+
+    Examples
+    --------
+    >>> data = {"signs": [[[1, -1]], [[-1, 1]]], "prior": ["1/2", "1/2"], "true": 1, "model": "per_action",
+    ...         "gamma_star": "37/60", "beta_star": "23/60", "gamma_hat": "8/15", "beta_hat": "7/15", "cell": 0}
+    >>> w = make_witness("eta_printed_factor", "eq. (9) as printed, on two hypotheses", data)
+    >>> w.lhs, w.rhs, w.relation, w.holds
+    ('443/448', '123/128', '==', False)
     """
     lhs, rhs, relation = _evaluate(kind, instance)
     again = _recompute_independently(kind, instance)
@@ -88,13 +102,34 @@ def make_witness(kind, description, instance):
 
 
 def save_witness(witness, path):
-    """Write ``witness`` as JSON to ``path``."""
+    """Write ``witness`` as JSON to ``path``.
+
+    Examples
+    --------
+    >>> data = {"signs": [[[1, -1]], [[-1, 1]]], "prior": ["1/2", "1/2"], "true": 1, "model": "per_action",
+    ...         "gamma_star": "37/60", "beta_star": "23/60", "gamma_hat": "8/15", "beta_hat": "7/15", "cell": 0}
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "w.json"
+    >>> save_witness(make_witness("eta_printed_factor", "eq. (9) as printed", data), path).name
+    \'w.json\'
+    >>> load_witness(path).rhs
+    '123/128'
+    """
     Path(path).write_text(json.dumps(witness.to_dict(), indent=1))
     return Path(path)
 
 
 def witness_from_dict(d, owner="witness"):
-    """A :class:`Witness` from its JSON object, every field checked (structure only; :func:`replay` checks values)."""
+    """A :class:`Witness` from its JSON object, every field checked (structure only; :func:`replay` checks values).
+
+    Examples
+    --------
+    >>> w = witness_from_dict({"kind": "eq11_order", "description": "eq. (11) as printed",
+    ...                        "instance": {"u": "1", "near": "1", "far": "4", "sign": "1"},
+    ...                        "lhs": "0", "rhs": "9", "relation": ">=", "holds": False})
+    >>> w.kind, replay(w)[1]
+    ('eq11_order', True)
+    """
     if not isinstance(d, dict):
         fail("witness", owner, "be a JSON object with the fields " + ", ".join(FIELDS), type(d).__name__)
     missing = [k for k in FIELDS if k not in d]
@@ -126,6 +161,18 @@ def load_witness(path):
     ------
     InvalidInputError
         If the file is missing, unreadable, not JSON, or not a witness.
+
+    Examples
+    --------
+    >>> data = {"signs": [[[1, -1]], [[-1, 1]]], "prior": ["1/2", "1/2"], "true": 1, "model": "per_action",
+    ...         "gamma_star": "37/60", "beta_star": "23/60", "gamma_hat": "8/15", "beta_hat": "7/15", "cell": 0}
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "w.json"
+    >>> save_witness(make_witness("eta_printed_factor", "eq. (9) as printed", data), path).name
+    \'w.json\'
+    >>> w = load_witness(path)
+    >>> w.kind, w.holds
+    ('eta_printed_factor', False)
     """
     path = Path(path)
     owner = f"the witness file {str(path)!r}"
@@ -154,6 +201,14 @@ def replay(witness):
 
     ``fresh`` holds the values of the independent evaluator, once the check's own evaluator
     has validated the instance and agreed with them (see :func:`make_witness`).
+
+    Examples
+    --------
+    >>> data = {"signs": [[[1, -1]], [[-1, 1]]], "prior": ["1/2", "1/2"], "true": 1, "model": "per_action",
+    ...         "gamma_star": "37/60", "beta_star": "23/60", "gamma_hat": "8/15", "beta_hat": "7/15", "cell": 0}
+    >>> fresh, agrees = replay(make_witness("eta_printed_factor", "eq. (9) as printed", data))
+    >>> fresh.lhs, agrees
+    ('443/448', True)
     """
     fresh = make_witness(witness.kind, witness.description, witness.instance)
     return fresh, not differences(witness, fresh)
@@ -163,6 +218,15 @@ def differences(saved, fresh):
     """The fields among ``lhs``, ``rhs``, ``relation`` and ``holds`` where ``saved`` and ``fresh`` disagree.
 
     ``lhs`` and ``rhs`` are compared as fractions (``"2/4"`` equals ``"1/2"``).
+
+    Examples
+    --------
+    >>> data = {"signs": [[[1, -1]], [[-1, 1]]], "prior": ["1/2", "1/2"], "true": 1, "model": "per_action",
+    ...         "gamma_star": "37/60", "beta_star": "23/60", "gamma_hat": "8/15", "beta_hat": "7/15", "cell": 0}
+    >>> from dataclasses import replace
+    >>> w = make_witness("eta_printed_factor", "eq. (9) as printed", data)
+    >>> differences(w, replace(w, lhs="886/896")), differences(w, replace(w, lhs="0"))
+    ([], ['lhs'])
     """
     out = [k for k in ("lhs", "rhs") if Fraction(getattr(saved, k)) != Fraction(getattr(fresh, k))]
     return out + [k for k in ("relation", "holds") if getattr(saved, k) != getattr(fresh, k)]
