@@ -33,6 +33,12 @@ def as_generator(rng=None, owner="as_generator", name="rng"):
     InvalidInputError
         For anything else: strings, floats (even integral ones), booleans, negative integers,
         empty or nested sequences.
+
+    Examples
+    --------
+    >>> g = as_generator(0)
+    >>> float(g.random()) == float(as_generator(0).random()), as_generator(g) is g
+    (True, True)
     """
     if rng is None or isinstance(rng, (np.random.Generator, np.random.BitGenerator, np.random.SeedSequence)):
         return np.random.default_rng(rng)
@@ -57,7 +63,14 @@ def _describe(x):
 
 
 def check_generators(rngs, owner, n=None, name="rngs"):
-    """Validate a sequence of ``numpy.random.Generator`` objects (``n`` of them when given) and return it."""
+    """Validate a sequence of ``numpy.random.Generator`` objects (``n`` of them when given) and return it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> len(check_generators([np.random.default_rng(0)] * 2, "run", n=2))
+    2
+    """
     if not isinstance(rngs, (list, tuple, np.ndarray)):
         fail(name, owner, "be a sequence of numpy.random.Generator objects", f"an object of type {type(rngs).__name__}")
     if n is not None and len(rngs) != n:
@@ -74,5 +87,11 @@ def spawn(seed, n):
 
     The ``i``-th generator depends only on ``seed`` and ``i``, never on ``n``, so a
     Monte-Carlo trial gets the same stream whatever the number of trials or workers.
+
+    Examples
+    --------
+    >>> a, b = spawn(7, 2)
+    >>> float(spawn(7, 5)[1].random()) == float(b.random())  # the i-th stream does not depend on n
+    True
     """
     return [np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(i,))) for i in range(n)]

@@ -23,7 +23,16 @@ _KIND_NAMES = {"f": "real numbers", "i": "integers", "u": "integers", "b": "bool
 
 
 def fail(name, owner, rule, got):
-    """Raise :class:`InvalidInputError` with the house message."""
+    """Raise :class:`InvalidInputError` with the house message.
+
+    Examples
+    --------
+    >>> try:
+    ...     fail("n_trials", "run_experiment", "be positive", -1)
+    ... except InvalidInputError as e:
+    ...     print(e)
+    The 'n_trials' parameter of run_experiment must be positive; got -1 instead.
+    """
     raise InvalidInputError(f"The '{name}' parameter of {owner} must {rule}; got {got} instead.")
 
 
@@ -50,6 +59,11 @@ def check_scalar(x, name, owner, *, kind=numbers.Real, low=None, high=None,
         Bounds; ``None`` for no bound.
     low_inclusive, high_inclusive : bool
         Whether each bound is allowed.
+
+    Examples
+    --------
+    >>> check_scalar(0.25, "beta_star", "NoiseModel", low=0.0, high=1.0)
+    0.25
     """
     if isinstance(x, bool) or not isinstance(x, kind):
         fail(name, owner, f"be a {'integer' if kind is numbers.Integral else 'real number'}", repr(x))
@@ -77,6 +91,11 @@ def as_array(x, name, owner, *, kind=None):
         The dtype kind the caller will convert to (real, integer, unsigned, boolean); ``x``
         must then hold numbers (``"f"``: integers or reals), integers or booleans. Strings,
         complex numbers, objects and, for numbers, booleans are refused rather than cast.
+
+    Examples
+    --------
+    >>> as_array([[1, 2], [3, 4]], "x", "f", kind="f").shape
+    (2, 2)
     """
     try:
         a = np.asarray(x)
@@ -95,7 +114,13 @@ def _ragged_summary(x):
 
 
 def check_choice(x, name, owner, choices):
-    """Validate that ``x`` is one of the strings ``choices`` and return it."""
+    """Validate that ``x`` is one of the strings ``choices`` and return it.
+
+    Examples
+    --------
+    >>> check_choice("first", "tie", "GBS", ("random", "first"))
+    'first'
+    """
     if not isinstance(x, str) or x not in choices:
         text = repr(x)
         fail(name, owner, f"be one of {tuple(choices)}",
@@ -116,6 +141,11 @@ def check_array(x, name, owner, *, ndim=None, dtype=np.float64, shape=None):
         Allowed ranks.
     shape : tuple or None
         Expected shape; ``None`` entries match any length.
+
+    Examples
+    --------
+    >>> check_array([[1, 0]], "signs", "f", ndim=2, dtype=np.int64).dtype
+    dtype('int64')
     """
     a = as_array(x, name, owner, kind=np.dtype(dtype).kind).astype(dtype, copy=False)
     if ndim is not None:
@@ -137,7 +167,16 @@ def _summary_safe(x):
 
 
 def check_finite(a, name, owner):
-    """Raise unless every entry of the float array ``a`` is finite (no NaN, no inf)."""
+    """Raise unless every entry of the float array ``a`` is finite (no NaN, no inf).
+
+    Examples
+    --------
+    >>> try:
+    ...     check_finite(np.array([1.0, np.nan]), "rewards", "q_values")
+    ... except InvalidInputError as e:
+    ...     print(e)
+    The 'rewards' parameter of q_values must contain only finite values (no NaN or inf); got nan at index (1,) (1 non-finite entries) instead.
+    """
     bad = ~np.isfinite(a)
     if bad.any():
         where = tuple(int(i) for i in np.argwhere(bad)[0])
@@ -150,6 +189,11 @@ def check_probability_vector(p, name, owner, *, size=None, atol=1e-9):
     """Validate a probability vector: 1-D, finite, non-negative, summing to 1 within ``atol``.
 
     Returns the vector renormalised to sum to exactly 1 (in floating point).
+
+    Examples
+    --------
+    >>> check_probability_vector([0.25, 0.75], "prior", "f").tolist()
+    [0.25, 0.75]
     """
     p = check_array(p, name, owner, ndim=1, shape=None if size is None else (size,))
     check_finite(p, name, owner)
@@ -165,7 +209,13 @@ def check_probability_vector(p, name, owner, *, size=None, atol=1e-9):
 
 
 def check_index(i, name, owner, n):
-    """Validate an integer index in ``range(n)`` and return it as ``int``."""
+    """Validate an integer index in ``range(n)`` and return it as ``int``.
+
+    Examples
+    --------
+    >>> check_index(np.int64(2), "true_hypothesis", "f", 3)
+    2
+    """
     return check_scalar(i, name, owner, kind=numbers.Integral, low=0, high=n - 1)
 
 
@@ -173,6 +223,11 @@ def check_indices(idx, name, owner, n, *, length=None):
     """Validate a 1-D array of integer indices in ``range(n)`` (of ``length`` entries when given).
 
     Returns it as int64. Booleans and floats are refused, even integral ones.
+
+    Examples
+    --------
+    >>> check_indices([0, 2], "cells", "f", 3).tolist()
+    [0, 2]
     """
     a = np.asarray(idx)
     if a.ndim != 1 or a.dtype.kind not in "iu" or (length is not None and a.size != length):
