@@ -244,5 +244,13 @@ _DERIVE = {"claim1": claim1, "claim2": claim2, "claim3": claim3, "claim4": claim
 
 
 def derive(cid, results):
-    """The result of claim ``cid`` from the results of its :data:`DEPENDS` checks."""
+    """The result of claim ``cid`` from the results of its :data:`DEPENDS` checks.
+
+    Examples
+    --------
+    >>> from proofs_check.registry import run_checks
+    >>> results, _ = run_checks(("eq9",), budget=200, seed=0)
+    >>> derive("claim2", results).verdict
+    'holds'
+    """
     return _DERIVE[cid](results)

@@ -90,6 +90,12 @@ def check(rng=None, budget=DEFAULT_BUDGET, deadline=None, atol=1e-9):
 
     Every comparison is exact (Fractions); ``atol`` only bounds the library's float
     deviation from the exact values.
+
+    Examples
+    --------
+    >>> r = check(rng=0, budget=200)
+    >>> r.verdict, r.instances
+    ('holds after repair', 200)
     """
     rng = as_generator(rng)
     bounds = library.module("bounds")

@@ -40,7 +40,13 @@ MODELS = ("per_action", "aggregated")
 
 
 def rational(x, max_denominator=10**6):
-    """``x`` as a Fraction (floats through ``limit_denominator``)."""
+    """``x`` as a Fraction (floats through ``limit_denominator``).
+
+    Examples
+    --------
+    >>> rational(0.25), rational("1/3")
+    (Fraction(1, 4), Fraction(1, 3))
+    """
     if isinstance(x, Fraction):
         return x
     if isinstance(x, (int, np.integer)):
@@ -193,7 +199,17 @@ def predicted_sets(f, tol=0):
 
 
 def answer_probs(inst, i):
-    """The expert's answer distribution in cell ``i``, length A (see module docstring)."""
+    """The expert's answer distribution in cell ``i``, length A (see module docstring).
+
+    Examples
+    --------
+    >>> from fractions import Fraction as F
+    >>> L, R = (1, -1), (-1, 1)  # h(x, a) for the actions (left, right)
+    >>> inst = Instance(signs=((R, L, L), (R, R, L)), prior=(F(1, 2), F(1, 2)), true=0,
+    ...                 gamma_star=F(9, 10), beta_star=F(1, 10), gamma_hat=F(4, 5), beta_hat=F(1, 5))
+    >>> answer_probs(inst, 1)  # h* = h_0 takes "left" in cell 1: gamma* for it, beta* for "right"
+    [Fraction(9, 10), Fraction(1, 10)]
+    """
     star = [inst.signs[inst.true][i][a] > 0 for a in range(inst.A)]
     n_opt = sum(star)
     if inst.model == "per_action":
@@ -288,7 +304,14 @@ def _connected(N, adjacent):
 
 
 def neighborliness(signs):
-    """The smallest k for which (X, H) is k-neighborly (Definition 2)."""
+    """The smallest k for which (X, H) is k-neighborly (Definition 2).
+
+    Examples
+    --------
+    >>> L, R = (1, -1), (-1, 1)
+    >>> neighborliness(((R, L, L), (R, R, L))), neighborliness(((R, L), (L, R)))
+    (1, 2)
+    """
     d = neighbour_counts(signs)
     N = len(d)
     return next(k for k in range(len(signs) + 1) if _connected(N, lambda i, j: d[i][j] <= k))
@@ -489,6 +512,12 @@ def game_value(M):
     ------
     SolverError
         If the LP solver fails.
+
+    Examples
+    --------
+    >>> v = game_value([[1, -1], [-1, 1]])  # matching pennies
+    >>> v.lower, v.upper
+    (Fraction(0, 1), Fraction(0, 1))
     """
     A = np.array([[float(v) for v in row] for row in M])
     R, C = A.shape

@@ -59,6 +59,13 @@ class Witness:
         The relation the statement asserts between them (``"<="``, ``"=="``, ...).
     holds : bool
         Whether ``lhs relation rhs`` is true on this instance (False for a counterexample).
+
+    Examples
+    --------
+    >>> w = Witness(kind="eq11_order", description="eq. (11) as printed", lhs="0", rhs="9", relation=">=",
+    ...             holds=False, instance={"u": "1", "near": "1", "far": "4", "sign": "1"})
+    >>> w.holds, w.relation
+    (False, '>=')
     """
 
     kind: str
@@ -122,6 +129,14 @@ class CheckResult:
         Whether an optional time cap stopped the search before its budget was spent.
     seconds : float
         Wall time of the check (not part of :meth:`to_dict`: it depends on the machine).
+
+    Examples
+    --------
+    >>> r = conclude(printed_ok=False, repaired_ok=True, evidence="The printed factor is wrong.", id="eq9",
+    ...              title="Eq. (9)", statement="as printed", repaired="as repaired", instances=200, worst_margin=-0.1,
+    ...              repaired_margin=0.0)
+    >>> r.verdict, r.not_settled_reason
+    ('holds after repair', None)
     """
 
     id: str
@@ -182,6 +197,13 @@ def shortfall(instances, min_instances, *, cut_by_clock=False, unfinished=(), mi
         What needed a witness and has none.
     unsettled : iterable of str
         Ids of the checks a derived check reads that are themselves not settled.
+
+    Examples
+    --------
+    >>> shortfall(40, 50)
+    '40 instances searched, below the minimum of 50.'
+    >>> shortfall(50, 50) is None
+    True
     """
     reasons = [f"it is derived from {cid}, which is not settled" for cid in unsettled]
     if cut_by_clock:
@@ -218,6 +240,14 @@ def conclude(*, printed_ok, repaired_ok=None, reason=None, evidence, **fields):
 
     ``reason`` (from :func:`shortfall`, None when settled) is stored as
     ``not_settled_reason`` and opens the evidence sentence; ``fields`` are the other fields.
+
+    Examples
+    --------
+    >>> r = conclude(printed_ok=True, reason=shortfall(3, 50), evidence="No violation.", id="lemma2",
+    ...              title="Lemma 2", statement="as printed", repaired=None, instances=3, worst_margin=0.5,
+    ...              repaired_margin=None)
+    >>> r.verdict, r.evidence.startswith("Not settled:")
+    ('not settled', True)
     """
     return CheckResult(verdict=verdict_of(printed_ok, repaired_ok, reason), not_settled_reason=reason,
                        evidence=evidence if reason is None else f"Not settled: {reason} {evidence}", **fields)

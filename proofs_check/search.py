@@ -189,7 +189,13 @@ def shrink(strategy, is_counterexample, seed, *, max_examples=SHRINK_EXAMPLES):
 
 
 def check_budget(budget, owner, name="budget"):
-    """``budget`` as a non-negative int (a number of instances); bool, float, nan, inf and negatives are refused."""
+    """``budget`` as a non-negative int (a number of instances); bool, float, nan, inf and negatives are refused.
+
+    Examples
+    --------
+    >>> check_budget(200, "run_checks")
+    200
+    """
     if isinstance(budget, bool) or not isinstance(budget, numbers.Integral):
         fail(name, owner, "be a non-negative integer (a number of instances)", repr(budget))
     if budget < 0:
