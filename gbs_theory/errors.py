@@ -49,8 +49,11 @@ class AssumptionViolationError(InvalidInputError):
 
     Examples
     --------
-    >>> from gbs_theory import AssumptionViolationError, InvalidInputError
-    >>> issubclass(AssumptionViolationError, InvalidInputError)
+    >>> from gbs_theory import AssumptionViolationError, NoiseModel, epsilon_printed
+    >>> try:
+    ...     epsilon_printed(NoiseModel.per_action(beta_star=0.0, n_actions=2, beta_hat=0.0))
+    ... except AssumptionViolationError as e:
+    ...     print(isinstance(e, ValueError))
     True
     """
 
@@ -93,9 +96,13 @@ class AssumptionWarning(GBSWarning):
 
     Examples
     --------
-    >>> from gbs_theory import AssumptionWarning, GBSWarning
-    >>> issubclass(AssumptionWarning, GBSWarning)
-    True
+    >>> import warnings
+    >>> from gbs_theory import AssumptionWarning, rate_lambda
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     lam = rate_lambda(0.0, 0.5)  # eps = 0: an exact noise model (claim 4)
+    >>> lam, [w.category is AssumptionWarning for w in caught]
+    (0.0, [True])
     """
 
 
