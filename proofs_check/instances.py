@@ -33,7 +33,9 @@ from .exact import Instance
 __all__ = ["REGIONS", "DENOMINATOR", "C_HATS", "canonical_signs", "random_signs", "random_prior", "beta_ranges",
            "random_betas", "noise_values", "random_instance", "instances", "to_space", "to_noise"]
 
+#: The noise regions an instance can be drawn from (see :func:`beta_ranges`).
 REGIONS = ("printed", "repaired", "informative", "strict", "exact", "below", "above", "flat")
+#: The noise levels ``beta*``, ``betahat`` drawn are multiples of ``1 / DENOMINATOR``.
 DENOMINATOR = 60
 C_HATS = (Fraction(0), Fraction(1, 5), Fraction(1, 2), Fraction(4, 5))
 """The thresholds ``chat`` of Algorithm 3 that Theorem 3 and Corollary 3 are checked with."""
@@ -92,6 +94,12 @@ def beta_ranges(region, m):
 
     Returns ``(bs_range, bh_range)``: ``bs_range = (lo, hi)`` inclusive, and
     ``bh_range(bs) = (lo, hi)`` inclusive, which depends on the drawn ``beta*``.
+
+    Examples
+    --------
+    >>> bs_range, bh_range = beta_ranges("strict", 2)  # in 60ths: beta* < betahat < 1/2
+    >>> bs_range, bh_range(6)
+    ((0, 28), (7, 29))
     """
     D = DENOMINATOR
     top = D // m                       # betahat = 1/m
@@ -122,7 +130,15 @@ def random_betas(rng, region, m):
 
 
 def random_instance(rng, *, region="repaired", prior="random", model="per_action", **sign_kwargs):
-    """A random :class:`Instance` with rational prior and noise in ``region``."""
+    """A random :class:`Instance` with rational prior and noise in ``region``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> inst = random_instance(np.random.default_rng(0), region="repaired")
+    >>> inst.K >= 2, inst.beta_star <= inst.beta_hat <= Fraction(1, inst.A)
+    (True, True)
+    """
     signs = random_signs(rng, **sign_kwargs)
     K, m = len(signs), len(signs[0][0])
     bs, bh = random_betas(rng, region, m if model == "per_action" else 2)

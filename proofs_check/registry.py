@@ -49,14 +49,20 @@ _MODULES = {"lemma1": lemma1, "lemma2": lemma2, "theorem1": theorem1, "theorem2"
             "corollary3": corollary3, "theorem3": theorem3, "eq9": eq9, "eq11": eq11,
             "coherence_vs_nowak": coherence_vs_nowak, "structure": structure, "claim7": situations,
             "exhaustive_rate": exhaustive_rate}
+#: The search of every check that draws instances, by id.
 SEARCHES = {sid: module.check for sid, module in _MODULES.items()}
+#: Each search's default budget, the weight by which a total budget is split.
 WEIGHTS = {sid: module.DEFAULT_BUDGET for sid, module in _MODULES.items()}
+#: Each search's number of instances below which its verdict is not settled.
 MIN_INSTANCES = {sid: module.MIN_INSTANCES for sid, module in _MODULES.items()}
+#: Each derived check: the ids it depends on and the function deriving its verdict.
 DERIVED = {"corollary1": (("theorem2",), corollary1.derive),
            **{cid: (deps, lambda results, cid=cid: claims.derive(cid, results))
               for cid, deps in claims.DEPENDS.items()}}
+#: Every check, in the order they are run and reported.
 IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "corollary2", "corollary3", "theorem3", "eq9", "eq11",
        "coherence_vs_nowak", "structure", "exhaustive_rate") + tuple(f"claim{i}" for i in range(1, 13))
+#: The default total instance budget, the sum of :data:`WEIGHTS`.
 DEFAULT_BUDGET = sum(WEIGHTS.values())
 
 
@@ -70,7 +76,13 @@ def _ids(ids):
 
 
 def needed(ids):
-    """The search checks that ``ids`` need, in :data:`SEARCHES` order."""
+    """The search checks that ``ids`` need, in :data:`SEARCHES` order.
+
+    Examples
+    --------
+    >>> needed(("claim2", "corollary1"))
+    ['theorem2', 'eq9']
+    """
     want = set()
     for cid in _ids(ids):
         want.update(DERIVED[cid][0] if cid in DERIVED else (cid,))
@@ -78,7 +90,13 @@ def needed(ids):
 
 
 def budgets(ids, budget):
-    """``{search id: instances}``: ``budget`` split over the searches ``ids`` need, by :data:`WEIGHTS`."""
+    """``{search id: instances}``: ``budget`` split over the searches ``ids`` need, by :data:`WEIGHTS`.
+
+    Examples
+    --------
+    >>> budgets(("claim2", "lemma1"), 100)
+    {'lemma1': 6, 'eq9': 94}
+    """
     searches = needed(ids)
     return dict(zip(searches, split(check_budget(budget, "run_checks"), [WEIGHTS[s] for s in searches])))
 
@@ -126,6 +144,12 @@ def run_checks(ids=IDS, budget=DEFAULT_BUDGET, seed=0, on_result=None, max_secon
     InvalidInputError
         For an unknown id, a budget that is not a non-negative integer, a negative or
         non-integer seed, or a ``max_seconds`` that is not a positive finite number.
+
+    Examples
+    --------
+    >>> results, errors = run_checks(("eq9", "claim2"), budget=200, seed=0)
+    >>> results["eq9"].verdict, results["eq9"].instances, results["claim2"].verdict, errors
+    ('holds after repair', 200, 'holds', {})
     """
     ids = _ids(ids)
     shares = budgets(ids, budget)

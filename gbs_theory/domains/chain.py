@@ -8,7 +8,7 @@ greedy policy is the threshold ``right iff x < b`` with a unique optimal action 
 state (Assumption 1), and ``Q`` differs by exactly 1 between the two actions.
 
 Neighbouring states ``x, x + 1`` disagree only under ``b = x + 1``, so (X, H) is
-1-neighborly with N = n cells and |H| = n - 1. Without the two constant thresholds
+1-neighborly with N = n cells and ``|H| = n - 1``. Without the two constant thresholds
 (``b = 0``, ``b = n``), no hypothesis has one action optimal everywhere, so c* < 1 and
 Theorem 2 applies (docs/theory/claims.md, claim 9).
 """
@@ -32,6 +32,11 @@ def chain_rewards(n_states):
     """The state-action rewards of every interior threshold, shape (n - 1, X, 2).
 
     Row ``b - 1`` is the reward of boundary ``b``.
+
+    Examples
+    --------
+    >>> chain_rewards(3).tolist()  # thresholds b = 1, 2 over states 0..2, actions (left, right)
+    [[[0.0, 1.0], [1.0, 0.0], [1.0, 0.0]], [[0.0, 1.0], [0.0, 1.0], [1.0, 0.0]]]
     """
     x = np.arange(n_states)[None, :]
     b = np.arange(1, n_states)[:, None]
@@ -47,7 +52,7 @@ def chain_world(n_states=32, *, rng=None, true_boundary=None, beta_star=0.1, bet
     Parameters
     ----------
     n_states : int, default 32
-        Length of the chain (``n >= 3``); |H| = n - 1 and N = n.
+        Length of the chain (``n >= 3``); ``|H| = n - 1`` and ``N = n``.
     rng : seed or numpy.random.Generator, optional
         Draws the true boundary when ``true_boundary`` is None.
     true_boundary : int, optional
