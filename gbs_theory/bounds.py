@@ -37,8 +37,7 @@ _STATEMENTS = ("theorem2", "corollary1", "corollary2", "corollary3")
 def _noise_arrays(noise, owner):
     if not isinstance(noise, NoiseModel):
         fail("noise", owner, "be a NoiseModel", f"an object of type {type(noise).__name__}")
-    return np.broadcast_arrays(*(np.asarray(v, dtype=np.float64)
-                                 for v in (noise.gamma_star, noise.beta_star, noise.gamma_hat, noise.beta_hat)))
+    return noise.values
 
 
 def _scalar_or_array(a):

@@ -20,14 +20,18 @@ and the neighborliness come from :mod:`.coherence` and :mod:`.neighborhood`, or 
 caller who has already computed them.
 """
 
+import math
 import numbers
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from ._validation import check_index, check_scalar, fail
-from .bounds import _lambda, _noise_arrays, _odds, epsilon
+from .bounds import epsilon, initial_odds, rate_lambda
+from .errors import AssumptionWarning
 from .hypotheses import HypothesisSpace
+from .noise import NoiseModel
 
 __all__ = ["Condition", "StatementReport", "ConditionsReport", "conditions"]
 
@@ -437,7 +441,9 @@ def conditions(hs, noise, true_hypothesis=None, *, coherence=None, c_star=None, 
     owner = "conditions"
     if not isinstance(hs, HypothesisSpace):
         fail("hs", owner, "be a HypothesisSpace", f"an object of type {type(hs).__name__}")
-    gs, bs, gh, bh = _noise_arrays(noise, owner)
+    if not isinstance(noise, NoiseModel):
+        fail("noise", owner, "be a NoiseModel", f"an object of type {type(noise).__name__}")
+    gs, bs, gh, bh = noise.values
     K, N, m = hs.n_hypotheses, hs.n_cells, hs.n_actions
     if noise.n_cells is not None and noise.n_cells != N:
         fail("noise", owner, f"be given per cell with N = {N} cells, or be constant",
@@ -464,7 +470,7 @@ def conditions(hs, noise, true_hypothesis=None, *, coherence=None, c_star=None, 
     eps_cells = np.broadcast_to(epsilon(noise), gs.shape)
     eps = float(np.min(eps_cells))
     p0 = hs.prior[h_true] if h_true is not None else hs.prior.min()
-    c0 = float(_odds(p0))
+    c0 = initial_odds(float(p0)) if p0 > 0 else math.inf
     measured = _evaluate(hs, noise, (gs, bs, gh, bh), eps_cells, c, full, k_nb, c0, h_true, atol)
     threshold_name = "1/2" if noise.model == "aggregated" else "1/m"
     bound_names = tuple(s.name for s in _SPECS if s.bound)
@@ -475,13 +481,15 @@ def conditions(hs, noise, true_hypothesis=None, *, coherence=None, c_star=None, 
                   tuple(s.name for s in _SPECS if spec.key in s.printed + s.audit))
         for spec, (value, holds, detail) in ((spec, measured[spec.key]) for spec in _CONDITION_SPECS))
     by_key = {x.key: x for x in conds}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AssumptionWarning)  # a vacuous lambda is reported, not warned about
+        lam = {s: rate_lambda(eps, c, statement=s) for s in ("theorem2", "corollary2")}
     statements = {}
     for spec in sorted(_SPECS, key=lambda s: s.rests_on is not None):
         statements[spec.name] = _judge(spec, by_key, m, statements)
     return ConditionsReport(n_hypotheses=K, n_cells=N, n_actions=m, noise_model=noise.model,
                             true_hypothesis=h_true, epsilon=eps, c_star=c, neighborliness=k_nb, c0=c0,
-                            lambda_theorem2=_lambda(eps, c, "theorem2"),
-                            lambda_corollary2=_lambda(eps, c, "corollary2"), conditions=conds,
+                            lambda_theorem2=lam["theorem2"], lambda_corollary2=lam["corollary2"], conditions=conds,
                             statements=tuple(statements[s.name] for s in _SPECS))
 
 

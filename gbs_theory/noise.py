@@ -163,6 +163,21 @@ class NoiseModel:
                    if np.ndim(v) == 1]
         return lengths[0] if lengths else None
 
+    @property
+    def values(self):
+        """The four values ``(gamma_star, beta_star, gamma_hat, beta_hat)`` as float arrays broadcast together.
+
+        Shape ``()`` for constant noise, ``(N,)`` when some value is given per cell.
+
+        Examples
+        --------
+        >>> from gbs_theory import NoiseModel
+        >>> [float(v) for v in NoiseModel.per_action(beta_star=0.1, n_actions=2, beta_hat=0.2).values]
+        [0.9, 0.1, 0.8, 0.2]
+        """
+        return tuple(np.broadcast_arrays(*(np.asarray(v, dtype=np.float64)
+                                           for v in (self.gamma_star, self.beta_star, self.gamma_hat, self.beta_hat))))
+
     def at(self, cell):
         """The four values ``(gamma_star, beta_star, gamma_hat, beta_hat)`` at ``cell``, as floats.
 
