@@ -26,8 +26,8 @@ import resource
 import time
 
 import numpy as np
-
 from bench_neighborhood import spaces
+
 from gbs_theory.coherence import coherence, solve_game
 from gbs_theory.domains import DOMAINS
 from gbs_theory.errors import SolverError

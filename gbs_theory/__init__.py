@@ -13,12 +13,30 @@ domains (:mod:`.domains`, Gymnasium environments included) or from problem files
 
 from . import domains
 from .belief import Belief, Beliefs
-from .bounds import (SampleComplexity, Theorem2Bound, epsilon, epsilon_printed, expected_eta, initial_odds,
-                     rate_lambda, sample_complexity, theorem2_bound)
+from .bounds import (
+                     SampleComplexity,
+                     Theorem2Bound,
+                     epsilon,
+                     epsilon_printed,
+                     expected_eta,
+                     initial_odds,
+                     rate_lambda,
+                     sample_complexity,
+                     theorem2_bound,
+)
 from .coherence import CoherenceResult, coherence, nowak_coherence
 from .conditions import ConditionsReport, conditions
-from .errors import (AssumptionViolationError, AssumptionWarning, AxisOrderWarning, ConvergenceWarning, GBSError,
-                     GBSWarning, InvalidInputError, OptionalDependencyError, SolverError)
+from .errors import (
+                     AssumptionViolationError,
+                     AssumptionWarning,
+                     AxisOrderWarning,
+                     ConvergenceWarning,
+                     GBSError,
+                     GBSWarning,
+                     InvalidInputError,
+                     OptionalDependencyError,
+                     SolverError,
+)
 from .experiment import ExperimentResult, TrialRecords, run_experiment
 from .expert import NoisyExpert
 from .hypotheses import HypothesisSpace

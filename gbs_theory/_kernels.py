@@ -55,7 +55,8 @@ def evaluate_functional_graph(succ, r, gamma, V, state, stack):
 
 
 @nb.njit(cache=True, nogil=True)
-def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, warm_sweeps, V, Qk, Q_max, policy, succ, r,
+# Complexity over the lint cap, kept: one compiled loop nest: splitting it would cost a call per state in the hot path.
+def _policy_iteration_one(next_state, Rk, gamma, rtol, max_iter, warm_sweeps, V, Qk, Q_max, policy, succ, r,  # noqa: C901
                           state, stack):
     """Policy iteration for one reward ``Rk`` (X, A) of a deterministic MDP.
 

@@ -30,8 +30,15 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import logsumexp
 
-from ._validation import (check_array, check_finite, check_index, check_indices, check_probability_vector,
-                          check_scalar, fail)
+from ._validation import (
+    check_array,
+    check_finite,
+    check_index,
+    check_indices,
+    check_probability_vector,
+    check_scalar,
+    fail,
+)
 from .errors import AssumptionWarning
 from .hypotheses import HypothesisSpace
 from .noise import NoiseModel

@@ -753,7 +753,8 @@ def _belief(space, x):
     return tuple(p)
 
 
-def worst_step(hs, noise, true_hypothesis, strategy, *, margin=1e-6, gap_tol=1e-5, attain_tol=1e-9,
+# Complexity over the lint cap, kept: the rule's query regions, cuts and the witness re-check in one place; to be split.
+def worst_step(hs, noise, true_hypothesis, strategy, *, margin=1e-6, gap_tol=1e-5, attain_tol=1e-9,  # noqa: C901
                value_tol=1e-7, time_limit=None, max_cuts=200):
     """The exact worst one-step rate of a query rule over every belief, with a witness.
 

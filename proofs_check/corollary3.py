@@ -21,8 +21,16 @@ from fractions import Fraction
 from gbs_theory._rng import as_generator
 
 from .curves import bounds_at, horizon, rate, search_readings, two_readings
-from .exact import (Instance, belief_of, coherence_exact, has_constant_action, run_distribution, scores,
-                    weighted_prediction, wrong_in_predicted)
+from .exact import (
+    Instance,
+    belief_of,
+    coherence_exact,
+    has_constant_action,
+    run_distribution,
+    scores,
+    weighted_prediction,
+    wrong_in_predicted,
+)
 from .instances import C_HATS, noise_values, random_betas, random_prior, random_signs
 from .result import conclude, shortfall
 from .search import Quota, check_budget, draws, split

@@ -7,8 +7,21 @@ evaluates; this table names them all, so :func:`proofs_check.witness.make_witnes
 imported before.
 """
 
-from . import (claims, coherence_vs_nowak, corollary2, corollary3, eq9, eq11, lemma1, lemma2, situations, structure,
-               theorem1, theorem2, theorem3)
+from . import (
+               claims,
+               coherence_vs_nowak,
+               corollary2,
+               corollary3,
+               eq9,
+               eq11,
+               lemma1,
+               lemma2,
+               situations,
+               structure,
+               theorem1,
+               theorem2,
+               theorem3,
+)
 
 __all__ = ["EVALUATORS"]
 

@@ -17,8 +17,8 @@ action is optimal the answer is uniform).
 """
 
 from dataclasses import dataclass, replace
-from functools import lru_cache
 from fractions import Fraction
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import linprog

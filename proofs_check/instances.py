@@ -23,7 +23,8 @@ only "in A*" or not).
 from fractions import Fraction
 
 import numpy as np
-from hypothesis import assume, strategies as st
+from hypothesis import assume
+from hypothesis import strategies as st
 
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.noise import NoiseModel

@@ -22,8 +22,15 @@ from fractions import Fraction
 from gbs_theory._rng import as_generator
 
 from . import library
-from .exact import Instance, coherence_exact, neighbour_counts, neighborliness, predicted_sets, scores, \
-    weighted_prediction
+from .exact import (
+    Instance,
+    coherence_exact,
+    neighborliness,
+    neighbour_counts,
+    predicted_sets,
+    scores,
+    weighted_prediction,
+)
 from .instances import random_prior, random_signs, to_space
 from .result import conclude, shortfall
 from .search import Quota, check_budget, draws

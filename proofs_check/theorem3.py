@@ -22,8 +22,16 @@ from fractions import Fraction
 
 from gbs_theory._rng import as_generator
 
-from .exact import Instance, belief_of, one_step_margin, run_distribution, scores, weighted_prediction, \
-    worst_cell, wrong_in_predicted
+from .exact import (
+    Instance,
+    belief_of,
+    one_step_margin,
+    run_distribution,
+    scores,
+    weighted_prediction,
+    worst_cell,
+    wrong_in_predicted,
+)
 from .instances import C_HATS, instances, noise_values, random_betas, random_prior, random_signs
 from .result import conclude, shortfall
 from .search import Quota, check_budget, draws, search, shrink, split

@@ -8,8 +8,15 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from gbs_theory import AssumptionViolationError, AssumptionWarning, InvalidInputError
-from gbs_theory.bounds import (epsilon, epsilon_printed, expected_eta, initial_odds, rate_lambda, sample_complexity,
-                               theorem2_bound)
+from gbs_theory.bounds import (
+    epsilon,
+    epsilon_printed,
+    expected_eta,
+    initial_odds,
+    rate_lambda,
+    sample_complexity,
+    theorem2_bound,
+)
 from gbs_theory.conditions import conditions
 from gbs_theory.domains import chain_world
 from gbs_theory.hypotheses import HypothesisSpace

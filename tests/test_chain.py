@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from gbs_theory import InvalidInputError
 from gbs_theory.domains import chain_world
-from gbs_theory.domains.chain import LEFT, RIGHT
+from gbs_theory.domains.chain import RIGHT
 
 
 @given(st.integers(3, 40), st.data())

@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from gbs_theory import FiniteMDP, InvalidInputError
-from gbs_theory.domains import chain_world
 from gbs_theory.belief import TIE_ATOL, Beliefs
+from gbs_theory.domains import chain_world
 from gbs_theory.experiment import learner_policies, map_decision, policy_metrics, run_experiment
 from gbs_theory.noise import NoiseModel
 from gbs_theory.problem import make_problem

@@ -25,15 +25,22 @@ from gbs_theory.problem import make_problem
 from gbs_theory.strategies import GBS
 from gbs_theory.summary import wilson_interval
 from proofs_check import independent
-from proofs_check.exact import (Instance, belief_of, coherence_exact, error_probability, neighborliness, nowak_exact,
-                                run_distribution)
+from proofs_check.evaluators import EVALUATORS as _EVALUATORS
+from proofs_check.exact import (
+    Instance,
+    belief_of,
+    coherence_exact,
+    error_probability,
+    neighborliness,
+    nowak_exact,
+    run_distribution,
+)
 from proofs_check.independent import KINDS, Space, recompute
 from proofs_check.instances import canonical_signs, noise_values, random_instance, to_noise
 from proofs_check.registry import IDS, run_checks  # imports every check, registering its evaluators
 from proofs_check.theorem1 import above_witness, frozen_witness
 from proofs_check.theorem2 import sample_theorem2_instance
 from proofs_check.theorem3 import C_HATS
-from proofs_check.evaluators import EVALUATORS as _EVALUATORS
 
 F = Fraction
 D = 60

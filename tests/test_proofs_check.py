@@ -12,19 +12,31 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import proofs_check
 from gbs_theory.errors import InvalidInputError
 from gbs_theory.hypotheses import HypothesisSpace
-import proofs_check
 from proofs_check import lemma2, theorem1
+from proofs_check.cli import verdict_records
 from proofs_check.curves import rate
 from proofs_check.eq9 import identity_side
-from proofs_check.exact import (Instance, coherence_exact, error_probability,
-                                expected_eta_exact, expected_next, game_value, has_constant_action, neighborliness,
-                                nowak_exact, odds, one_step_margin, one_step_ratio, query_options, run_distribution)
-from proofs_check.instances import canonical_signs, instances
+from proofs_check.exact import (
+    Instance,
+    coherence_exact,
+    error_probability,
+    expected_eta_exact,
+    expected_next,
+    game_value,
+    has_constant_action,
+    neighborliness,
+    nowak_exact,
+    odds,
+    one_step_margin,
+    one_step_ratio,
+    query_options,
+    run_distribution,
+)
+from proofs_check.instances import canonical_signs, instances, noise_values
 from proofs_check.lemma1 import lemma1_margin
-from proofs_check.cli import verdict_records
-from proofs_check.instances import noise_values
 from proofs_check.registry import DEFAULT_BUDGET, DERIVED, IDS, SEARCHES, WEIGHTS, budgets, run_checks
 from proofs_check.result import HOLDS, NOT_SETTLED, REPAIRED, SEARCH_KINDS, VERDICTS, VIOLATED, CheckResult
 from proofs_check.search import shrink, split

@@ -15,8 +15,8 @@ from matplotlib.collections import PathCollection
 
 from gbs_theory.bounds import epsilon
 from gbs_theory.domains.chain import chain_world
-from gbs_theory.noise import NoiseModel
 from gbs_theory.errors import InvalidInputError
+from gbs_theory.noise import NoiseModel
 from gbs_theory.report import build_figures, build_report
 from gbs_theory.report import cache as cache_module
 from gbs_theory.report.cache import Cache, cache_key, code_hash, source_hash

@@ -11,7 +11,8 @@ from itertools import product
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from gbs_theory import GBS, IQBC, HypothesisSpace, InvalidInputError, NoiseModel, RandomQueries
 from gbs_theory.bounds import epsilon, rate_lambda

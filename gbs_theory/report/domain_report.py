@@ -44,8 +44,8 @@ from .. import bounds as bounds_module
 from .._validation import check_scalar, fail
 from ..coherence import coherence
 from ..conditions import conditions
-from ..errors import InvalidInputError, SolverError
 from ..domains import DOMAINS, GYMNASIUM_PREFIX, get_domain
+from ..errors import InvalidInputError, SolverError
 from ..experiment import run_experiment
 from ..neighborhood import neighbor_graph, neighborliness
 from ..noise import NoiseModel
