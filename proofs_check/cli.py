@@ -124,7 +124,13 @@ def verdict_records(results, errors, files=None):
 
 
 def _margin(x):
-    return "-" if x is None else f"{x:.3g}"
+    return "-" if x is None else f"{x + 0.0:.3g}"  # + 0.0: a margin of -0.0 prints as 0
+
+
+def _short(text, width=110):
+    """``text`` cut at a word boundary to at most ``width`` characters (the full text follows in its section)."""
+    text = " ".join(text.split())
+    return text if len(text) <= width else text[:text.rfind(" ", 0, width - 1)] + " …"
 
 
 def _witness_files(result, out):
@@ -136,18 +142,20 @@ def _witness_files(result, out):
     return files
 
 
-HEADER = "| id | verdict | instances | min | search | worst margin | repaired margin | witnesses |"
+HEADER = "| id | statement | verdict | instances | min | search | worst margin | repaired margin | witnesses |"
+RULE = "|---|---|---|---|---|---|---|---|---|"
 
 
 def _row(result, files):
-    return (f"| {result.id} | {result.verdict} | {result.instances} | {result.min_instances} | {result.search_kind} | "
-            f"{_margin(result.worst_margin)} | {_margin(result.repaired_margin)} | {', '.join(files) or '-'} |")
+    return (f"| {result.id} | {result.title}: {_short(result.statement).replace('|', '/')} | {result.verdict} | "
+            f"{result.instances} | {result.min_instances} | {result.search_kind} | {_margin(result.worst_margin)} | "
+            f"{_margin(result.repaired_margin)} | {', '.join(files) or '-'} |")
 
 
 def _markdown(results, files, errors):
-    lines = ["# Verdicts", "", HEADER, "|---|---|---|---|---|---|---|---|"]
+    lines = ["# Verdicts", "", HEADER, RULE]
     lines += [_row(r, files[r.id]) for r in results.values()]
-    lines += [f"| {cid} | could not run | - | - | - | - | - | - |" for cid in errors]
+    lines += [f"| {cid} | - | could not run | - | - | - | - | - | - |" for cid in errors]
     for r in results.values():
         lines += ["", f"## {r.title} (`{r.id}`): {r.verdict}", "", f"**Statement.** {r.statement}", ""]
         if r.repaired:
@@ -193,8 +201,18 @@ def main(argv=None):
     Returns
     -------
     int
-        The exit status: 0, or 1 when a check could not run (a usage error exits with 2).
+        The exit status: 0, or 1 when a check could not run (2 for a usage error; 141 when the
+        reader of the output closes it, e.g. `| head`).
     """
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        # The reader of our output went away (e.g. `| head`): stop quietly, as other commands do.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+
+
+def _main(argv):
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["replay"]:
         return _replay(argv[1:])
@@ -203,7 +221,7 @@ def main(argv=None):
     out = args.out
     _writable_dir(parser, out)
     print(HEADER)
-    print("|---|---|---|---|---|---|---|---|")
+    print(RULE)
     files = {}
 
     def show(result):
@@ -213,7 +231,7 @@ def main(argv=None):
     results, errors = run_checks(tuple(args.only) if args.only else IDS, args.budget, args.seed, on_result=show,
                                  max_seconds=args.max_seconds)
     for cid in errors:
-        print(f"| {cid} | could not run | - | - | - | - | - | - |")
+        print(f"| {cid} | - | could not run | - | - | - | - | - | - |")
     records = verdict_records(results, errors, files)
     (out / "verdicts.json").write_text(json.dumps(records, indent=1, allow_nan=False))
     (out / "verdicts.md").write_text(_markdown(results, files, errors))
