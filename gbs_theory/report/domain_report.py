@@ -84,15 +84,15 @@ VERDICT_IDS = ("lemma1", "lemma2", "theorem1", "theorem2", "corollary1", "eq9",
 GRAPH_MAX_CELLS = 80
 """Largest number of cells for which the 1-neighbour graph is drawn (beyond it, nobody can read it)."""
 
-WORST_STEP_LIMITS = {"alg2": 2048, "iqbc_literal": 2048, "alg1_printed": 600, "alg1_repaired": 600}
+WORST_STEP_LIMITS = {"alg2": 2048, "iqbc_literal": 2048, "alg1_printed": 1024, "alg1_repaired": 1024}
 """Largest ``N * K`` (cells times hypotheses) for which the report certifies each rule's worst one-step rate.
 
 Keyed by :func:`gbs_theory.worst_step.rule_of`'s rule name; each limit keeps one learner's
-MILPs to seconds on one loaded core. Measured on chains (``N * K = n (n - 1)``): Algorithm 2
-takes about 0.3 s at 24 states and 1-2 s at 32; Algorithm 1 about 7-8 s (printed and
-repaired) at 24 states (552) but 30 s and 30-60 s at 32 (992), and its MILPs grow faster
-than ``N * K``, so the default chain of 32 states gets Algorithm 2's rules and says why it
-has no Algorithm 1 rate.
+MILPs to seconds or tens of seconds, computed once and then read from the cache. Measured on
+chains (``N * K = n (n - 1)``, loaded 2-core machine): Algorithm 2 takes about 0.3 s at 24
+states and 1-2 s at 32; Algorithm 1 about 7-8 s (printed and repaired) at 24 states (552) and
+10-15 s each at 32 (992), the default chain, whose repaired rate is then shown beside lambda;
+its MILPs grow faster than ``N * K``, so larger spaces say why they have no Algorithm 1 rate.
 """
 
 ATTAINED = 1e-9
