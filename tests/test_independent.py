@@ -498,17 +498,14 @@ def _problem(inst):
 def _robust(inst, rule, T, c_star, c_hat, gap=1e-3):
     """Whether the library's floats can reproduce every decision the DP makes within T steps.
 
-    The library decides W ties in float32 within 1e-5 (so exact ties are ties there, and a
-    near tie closer than ``gap`` must not occur), and the MAP in float64 log space with no
-    tolerance: an exact tie between h* and another hypothesis is reproduced only when both
-    had the same prior and the same likelihood at every step (identical floating-point sums);
-    a tie reached along different likelihood sequences is decided by rounding.
+    The library decides W ties in float32 within 1e-5 and MAP ties in float64 log space within
+    ``TIE_ATOL`` (so exact ties are ties there, wherever they come from), and a near tie closer
+    than ``gap`` must not occur, since the DP would decide it exactly.
     """
     sp = Space(inst.to_json())
-    first = {}
-    level = {(sp.prior, tuple(first.setdefault(v, len(first)) for v in sp.prior))}
+    level = {sp.prior}
     for t in range(T + 1):
-        for p, history in level:
+        for p in level:
             w = [independent.W(sp, p, i) for i in range(sp.N)]
             marks = w + [v for v in (c_star, c_hat) if v is not None]
             if any(0 < abs(x - y) < gap for x in marks for y in marks):
@@ -517,19 +514,12 @@ def _robust(inst, rule, T, c_star, c_hat, gap=1e-3):
                 d = [independent.mass(sp, p, i, a) for a in range(sp.A)]
                 if any(0 < abs(x - y) < gap for x in d for y in d):
                     return False
-            if any(p[k] == p[sp.true] and history[k] != history[sp.true] or 0 < abs(p[k] - p[sp.true]) < gap
-                   for k in range(sp.K) if k != sp.true):
+            if any(0 < abs(p[k] - p[sp.true]) < gap for k in range(sp.K) if k != sp.true):
                 return False
-        level = {(independent.bayes(sp, p, i, a), _refine(history, [a in sp.best[k][i] for k in range(sp.K)]))
-                 for p, history in level for law in independent.query_laws(sp, p, rule, c_star, c_hat) for i in law
+        level = {independent.bayes(sp, p, i, a) for p in level
+                 for law in independent.query_laws(sp, p, rule, c_star, c_hat) for i in law
                  for a, _ in independent.answer_law(sp, i)}
     return True
-
-
-def _refine(history, agree):
-    """Labels of the hypotheses' likelihood histories, extended by one step (relabelled in order)."""
-    first = {}
-    return tuple(first.setdefault((h, g), len(first)) for h, g in zip(history, agree))
 
 
 def _strategy(rule, c_star, c_hat):
