@@ -146,8 +146,14 @@ HEADER = "| id | statement | verdict | instances | min | search | worst margin |
 RULE = "|---|---|---|---|---|---|---|---|---|"
 
 
+def _named(result):
+    """The statement in words, led by its title unless it already starts with it."""
+    text = result.statement if result.statement.startswith(result.title) else f"{result.title}: {result.statement}"
+    return _short(text).replace("|", "/")
+
+
 def _row(result, files):
-    return (f"| {result.id} | {result.title}: {_short(result.statement).replace('|', '/')} | {result.verdict} | "
+    return (f"| {result.id} | {_named(result)} | {result.verdict} | "
             f"{result.instances} | {result.min_instances} | {result.search_kind} | {_margin(result.worst_margin)} | "
             f"{_margin(result.repaired_margin)} | {', '.join(files) or '-'} |")
 
