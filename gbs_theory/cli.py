@@ -176,7 +176,14 @@ def _add_source(parser, domains):
 
 
 def build_parser():
-    """The ``gbs-theory`` argument parser (subcommands ``describe``, ``report``, ``figures``)."""
+    """The ``gbs-theory`` argument parser (subcommands ``describe``, ``report``, ``figures``).
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["report", "--domain", "chain", "--trials", "20"])
+    >>> args.command, args.domain, args.trials, args.steps
+    ('report', 'chain', 20, 100)
+    """
     parser = _Parser(prog="gbs-theory", description=__doc__, epilog=_EPILOG,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"gbs-theory {__version__}")
@@ -237,7 +244,17 @@ def _one_line(error):
 
 
 def main(argv=None):
-    """Run the command; returns the exit status (0, or :data:`EXIT_USAGE`, :data:`EXIT_SOLVER`, 130, 141)."""
+    """Run the command; returns the exit status (0, or :data:`EXIT_USAGE`, :data:`EXIT_SOLVER`, 130, 141).
+
+    Examples
+    --------
+    >>> main(["describe", "--domain", "chain"])  # doctest: +ELLIPSIS
+    domain        chain
+    ...
+    hypotheses    |H| = 31 after merging identical greedy policies
+    ...
+    0
+    """
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -337,6 +337,17 @@ def build_report(problem="chain", out=None, *, n_trials=200, n_steps=100, seed=0
         before any computation).
     SolverError
         When a library computation (e.g. the coherence LP) cannot reach a certified answer.
+
+    Examples
+    --------
+    A quick report of a 6-state chain world (few trials, no verdicts), in a temporary folder:
+
+    >>> import pathlib, tempfile
+    >>> tmp = pathlib.Path(tempfile.mkdtemp())
+    >>> result = build_report("chain", tmp / "chain", n_trials=4, n_steps=5, verdict_budget=0,
+    ...                       domain_params={"n_states": 6}, cache_dir=tmp / "cache", progress=False)
+    >>> result.html.name, result.markdown.read_text().startswith("# gbs-theory report: chain")
+    ('report.html', True)
     """
     owner = "build_report"
     built = isinstance(problem, Problem)
