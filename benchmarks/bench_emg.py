@@ -11,7 +11,8 @@ and printed). With ``--baseline-trials`` smaller than ``--trials`` the baseline 
 first rows only and its time is scaled by ``trials / baseline_trials`` (its cost is linear
 in the rows once they are distinct, which they are after the first steps).
 
-The baseline, :class:`BaselineEMG`, is the previous implementation, copied here: one full
+The baseline is the previous implementation, ``PreviousEMG`` of ``tests/test_emg.py`` (the tests'
+reference too): one full
 :func:`~gbs_theory.solve.q_values` solve per (row, cell, answer), each started from value
 iteration, plus :func:`~gbs_theory.solve.policy_values` on the same rewards.
 
@@ -27,6 +28,7 @@ import copy
 import os
 import sys
 import time
+from pathlib import Path
 
 
 def _limit_blas(argv):
@@ -47,40 +49,13 @@ if __name__ == "__main__":
 
 import numpy as np  # noqa: E402
 
-from gbs_theory.belief import Beliefs, membership_matrix  # noqa: E402
+from gbs_theory.belief import Beliefs  # noqa: E402
 from gbs_theory.domains import random_mdp  # noqa: E402
 from gbs_theory.expert import NoisyExpert  # noqa: E402
-from gbs_theory.solve import policy_values, q_values  # noqa: E402
 from gbs_theory.strategies import EMG  # noqa: E402
 
-
-class BaselineEMG(EMG):
-    """EMG as it was: a cold q_values solve per (row, cell, answer) and a separate policy evaluation."""
-
-    def _gains(self, hs, p):
-        mdp = self.mdp
-        T, K = p.shape
-        N, A, X = hs.n_cells, hs.n_actions, mdp.n_states
-        R = self.rewards.reshape(K, -1)
-        M = membership_matrix(hs, np.float64)
-        gh = np.broadcast_to(np.asarray(self.noise.gamma_hat, dtype=float), (N,))
-        bh = np.broadcast_to(np.asarray(self.noise.beta_hat, dtype=float), (N,))
-        gh, bh = np.tile(gh, A), np.tile(bh, A)
-        delta = p @ M
-        evidence = bh + (gh - bh) * delta
-        answer_p = evidence.reshape(T, A, N) / evidence.reshape(T, A, N).sum(axis=1, keepdims=True)
-        mean = p @ R
-        weighted = (p.T[:, :, None] * R[:, None, :]).reshape(K, -1)
-        approving = (M.T @ weighted).reshape(A * N, T, -1).transpose(1, 0, 2)
-        after = bh[None, :, None] * mean[:, None, :] + (gh - bh)[None, :, None] * approving
-        after /= evidence[:, :, None]
-        after = after.reshape(T * A * N, X, mdp.n_actions)
-        best = q_values(mdp, after).max(axis=2).reshape(T, A * N, X)
-        policy = q_values(mdp, mean.reshape(T, X, mdp.n_actions)).argmax(axis=2)
-        after = after.reshape(T, A * N, X, mdp.n_actions)
-        current = policy_values(mdp, after.transpose(1, 0, 2, 3), policy).transpose(1, 0, 2)
-        loss = (best - current).mean(axis=2).reshape(T, A, N)
-        return (answer_p * loss).sum(axis=1)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the repository root, for the tests package
+from tests.test_emg import PreviousEMG  # noqa: E402
 
 
 def _timed(f, *args):
@@ -93,7 +68,7 @@ def one_run(problem, n_trials, n_baseline, n_steps, seed):
     """Simulate the trials; returns per-run totals (cpu, wall) of both sides and the count of differing queries."""
     hs, noise = problem.hypotheses, problem.noise
     new = EMG().bind(problem, noise)
-    old = BaselineEMG(new.mdp, new.rewards, new.noise, new.tie, new.atol)
+    old = PreviousEMG(new.mdp, new.rewards, new.noise, new.tie, new.atol)
     expert = NoisyExpert.from_problem(problem)
     rngs = [np.random.default_rng([seed, i]) for i in range(n_trials)]
     beliefs = Beliefs.from_prior(hs, n_trials)

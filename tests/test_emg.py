@@ -23,8 +23,9 @@ from gbs_theory.strategies import emg as emg_module
 from .strategies import finite_mdps, posteriors, real_arrays
 
 
-class _PreviousEMG(EMG):
-    """The previous implementation, kept as the reference: a cold q_values solve per (row, cell, answer)."""
+class PreviousEMG(EMG):
+    """The previous implementation, kept as the reference (and as ``benchmarks/bench_emg.py``'s baseline): a cold
+    q_values solve per (row, cell, answer)."""
 
     def _gains(self, hs, p):
         mdp = self.mdp
@@ -116,7 +117,7 @@ def test_gains_of_a_batch_are_the_gains_of_its_rows(case, rows, data):
     batch = emg.gains(beliefs)
     single = np.stack([emg.gains(Beliefs(hs, beliefs.log_probabilities[[t]]))[0] for t in range(rows)])
     np.testing.assert_allclose(batch, single, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(batch, _PreviousEMG(emg.mdp, emg.rewards, emg.noise).gains(beliefs), rtol=0,
+    np.testing.assert_allclose(batch, PreviousEMG(emg.mdp, emg.rewards, emg.noise).gains(beliefs), rtol=0,
                                atol=1e-9)
 
 
@@ -135,7 +136,7 @@ def test_the_same_queries_as_the_previous_implementation(make, seed):
     problem = make(seed)
     hs, noise = problem.hypotheses, problem.noise
     new = EMG().bind(problem, noise)
-    old = _PreviousEMG(new.mdp, new.rewards, new.noise, new.tie, new.atol)
+    old = PreviousEMG(new.mdp, new.rewards, new.noise, new.tie, new.atol)
     expert = NoisyExpert.from_problem(problem)
     T, S = 10, 8
     rngs = [np.random.default_rng([seed, t]) for t in range(T)]
