@@ -3,6 +3,7 @@
 import argparse
 import math
 import os
+import socket
 import sys
 
 from . import __version__
@@ -13,6 +14,7 @@ from .report import PAPER_FIGURES, build_figures, build_report
 from .report.cache import CACHE_LOCATION
 from .report.document import fmt
 from .report.domain_report import DEFAULT_VERDICT_BUDGET
+from .report.protocols import PROTOCOLS
 
 __all__ = ["main", "build_parser", "EXIT_USAGE", "EXIT_SOLVER"]
 
@@ -77,6 +79,28 @@ def _one_of(options, what):
             raise argparse.ArgumentTypeError(f"must be {what} among {', '.join(options)}; got {text!r}")
         return text
     return parse
+
+
+SCHEDULER_TIMEOUT = 10
+"""Seconds ``--scheduler`` waits for the Dask scheduler to answer."""
+
+
+def _scheduler(text):
+    """The address ``tcp://host:port`` of a Dask scheduler that accepts connections, or an argparse error."""
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        raise argparse.ArgumentTypeError("needs Dask: pip install 'gbs-theory[dask]'") from None
+    rule = "must be the address of a running Dask scheduler, tcp://host:port or host:port"
+    host, _, port = text.removeprefix("tcp://").rpartition(":")
+    if not host or not port.isdigit():
+        raise argparse.ArgumentTypeError(f"{rule}; got {text!r}")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=SCHEDULER_TIMEOUT).close()
+    except (OSError, ValueError, OverflowError) as e:
+        raise argparse.ArgumentTypeError(f"{rule}; nothing answers at {text!r} within {SCHEDULER_TIMEOUT} s "
+                                         f"({_one_line(e) or type(e).__name__})") from None
+    return f"tcp://{host}:{port}"
 
 
 def _domain(text):
@@ -147,15 +171,25 @@ def _report(args):
 
 
 def _figures(args):
-    result = build_figures(args.out, n_problems=args.mdps, only=args.only, **_options(args))
+    client = None
+    if args.scheduler is not None:
+        from dask.distributed import Client
+
+        client = Client(args.scheduler, timeout=SCHEDULER_TIMEOUT, set_as_default=False)
+    try:
+        result = build_figures(args.out, protocol=args.protocol, n_problems=args.mdps, only=args.only,
+                               n_jobs=args.jobs, client=client, **_options(args))
+    finally:
+        if client is not None:
+            client.close()
     print(f"wrote {result.html} and {result.markdown}")
     print(result.summary)
     return 0
 
 
-def _add_common(parser, *, steps_help, steps_default):
-    parser.add_argument("--trials", type=_positive, default=200, metavar="N",
-                        help="Monte-Carlo trials per learner (default 200)")
+def _add_common(parser, *, steps_help, steps_default, trials_help="Monte-Carlo trials per learner (default 200)",
+                trials_default=200):
+    parser.add_argument("--trials", type=_positive, default=trials_default, metavar="N", help=trials_help)
     parser.add_argument("--steps", type=_positive, default=steps_default, metavar="N", help=steps_help)
     parser.add_argument("--seed", type=_seed, default=0, metavar="N", help="random seed, >= 0 (default 0)")
     parser.add_argument("--cache-dir", type=_folder, default=None, metavar="DIR",
@@ -215,10 +249,21 @@ def build_parser():
 
     figures = command("figures", "regenerate the paper's Figures 1-4, 8, 10 and 11")
     figures.add_argument("--out", type=_folder, default="figures", metavar="DIR", help="output folder (default: ./figures)")
-    _add_common(figures, steps_default=None,
+    figures.add_argument("--protocol", type=_one_of(list(PROTOCOLS), "a protocol"), default="paper",
+                         metavar="NAME", help="; ".join(f"{name}: {p.description}" for name, p in PROTOCOLS.items())
+                         + " (default paper). --trials, --mdps and --steps override one of its numbers")
+    _add_common(figures, steps_default=None, trials_default=None,
+                trials_help="Monte-Carlo trials per learner and instance (default: the protocol's, 200 or 20)",
                 steps_help="cap on the queries per trial (default: each figure's own, 50 or 100)")
-    figures.add_argument("--mdps", type=_positive, default=10, metavar="N",
-                         help="random MDPs per size (the paper: 10)")
+    figures.add_argument("--mdps", type=_positive, default=None, metavar="N",
+                         help="random MDPs per size (default: the protocol's; the paper's is 10)")
+    parallel = figures.add_mutually_exclusive_group()
+    parallel.add_argument("--jobs", type=_positive, default=1, metavar="N",
+                          help="local worker processes for the trials (default 1)")
+    parallel.add_argument("--scheduler", type=_scheduler, default=None, metavar="ADDRESS",
+                          help="run the trials on the Dask cluster whose scheduler is at ADDRESS (e.g. "
+                               "tcp://host:8786; needs the dask extra); finished batches come back here and are "
+                               "stored in the cache, so a rerun resumes")
     figures.add_argument("--only", type=_figure, nargs="+", default=None, metavar="FIGURE",
                          help=f"regenerate only these figures, among {', '.join(f.number for f in PAPER_FIGURES)} (e.g. 1 3 8)")
     figures.set_defaults(func=_figures)
@@ -227,7 +272,8 @@ def build_parser():
 
 _OPTION_OF = {"n_trials": "--trials", "n_steps": "--steps", "seed": "--seed", "beta_hat": "--beta-hat",
               "verdict_budget": "--verdict-budget", "out": "--out", "cache_dir": "--cache-dir",
-              "n_problems": "--mdps", "only": "--only", "problem": "--domain or --problem"}
+              "n_problems": "--mdps", "only": "--only", "protocol": "--protocol", "n_jobs": "--jobs",
+              "problem": "--domain or --problem"}
 """The option of each build function argument, to name it in an error message."""
 
 

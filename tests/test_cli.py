@@ -71,6 +71,7 @@ OUT_WRITE = "--out: The 'out' parameter of build_report must be a folder where f
 
 NOT_NPZ = ("The 'path' parameter of load_problem must name an .npz problem file (a zip archive written by "
            "save_problem); got 'a-file', which is not a zip archive, instead.")
+SCHEDULER = "must be the address of a running Dask scheduler, tcp://host:port or host:port"
 ERROR_ROWS = [
     # (argv, the one stderr line)
     (["report", "--out", A_FILE], "gbs-theory report: error: --out: The 'out' parameter of build_report must be a "
@@ -127,6 +128,18 @@ ERROR_ROWS = [
                                   "10, 11; got '99'"),
     (["figures", "--only", "1", "5"], "gbs-theory figures: error: --only: must be a figure number among 1, 2, 3, 4, "
                                       "8, 10, 11; got '5'"),
+    (["figures", "--protocol", "full"], "gbs-theory figures: error: --protocol: must be a protocol among paper, "
+                                        "quick; got 'full'"),
+    (["figures", "--jobs", "0"], f"gbs-theory figures: error: --jobs: {POSITIVE} '0'"),
+    (["figures", "--scheduler", "nonsense"], f"gbs-theory figures: error: --scheduler: {SCHEDULER}; got 'nonsense'"),
+    (["figures", "--scheduler", "tcp://:8786"], f"gbs-theory figures: error: --scheduler: {SCHEDULER}; got "
+                                                "'tcp://:8786'"),
+    (["figures", "--scheduler", "tcp://127.0.0.1:1"], f"gbs-theory figures: error: --scheduler: {SCHEDULER}; nothing "
+                                                      "answers at 'tcp://127.0.0.1:1' within 10 s ([Errno 111] "
+                                                      "Connection refused)"),
+    (["figures", "--jobs", "2", "--scheduler", "127.0.0.1:1"], f"gbs-theory figures: error: --scheduler: "
+                                                                f"{SCHEDULER}; nothing answers at '127.0.0.1:1' "
+                                                                "within 10 s ([Errno 111] Connection refused)"),
     (["report", "--steps"], "gbs-theory report: error: --steps: expected one argument"),
     (["report", "--bogus"], "gbs-theory: error: unrecognized arguments: --bogus"),
     ([], "gbs-theory: error: the following arguments are required: COMMAND"),

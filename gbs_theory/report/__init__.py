@@ -6,10 +6,13 @@
   the certified worst one-step rate of its query rule, the empirical decay of E[C_t]), as
   a self-contained HTML page and a Markdown page.
 * :func:`build_figures` (``gbs-theory figures``): the paper's Figures 1-4, 8, 10 and 11
-  from their stated protocols, with the paper's numbers beside ours.
+  from their stated protocols, with the paper's numbers beside ours, at the paper's
+  protocol or a preview (:data:`PROTOCOLS`), on local workers or a Dask cluster.
 """
 
 from .domain_report import ReportResult, build_report
 from .paper_figures import PAPER_FIGURES, FiguresResult, build_figures
+from .protocols import PROTOCOLS, Protocol, estimate_cost
 
-__all__ = ["build_report", "ReportResult", "build_figures", "FiguresResult", "PAPER_FIGURES"]
+__all__ = ["build_report", "ReportResult", "build_figures", "FiguresResult", "PAPER_FIGURES", "PROTOCOLS", "Protocol",
+           "estimate_cost"]

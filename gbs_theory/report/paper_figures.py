@@ -42,7 +42,8 @@ from .document import Paragraph, Section, Table, fmt
 from .figures import curves_figure, times_figure, write_figure
 from .folders import writable_folder
 from .metadata import run_metadata
-from .progress import in_terminal, progress_bar
+from .progress import WorkProgress, format_duration, in_terminal, progress_bar
+from .protocols import PROTOCOLS, estimate_cost
 from .render import to_html, to_markdown
 from .sections import metadata_section
 
@@ -215,24 +216,46 @@ def _problem(cache, setting, index, seed):
     return cache.get_or_compute("problem", params, lambda: get_domain(setting.domain)(rng=rng, **setting.params))
 
 
-def _run_setting(setting, n_trials, n_steps, seed, n_problems, cache, progress):
-    """Pooled summaries per learner (trials of every instance together) and mean total time per trial."""
-    count = n_problems if setting.n_problems else 1
-    steps = setting.n_steps if n_steps is None else min(n_steps, setting.n_steps)
+def _plan(settings, protocol):
+    """``(setting, n_trials, n_steps, n_instances)`` of each setting under ``protocol``."""
+    plan = []
+    for setting in settings:
+        steps = setting.n_steps if protocol.n_steps is None else min(protocol.n_steps, setting.n_steps)
+        trials = min(protocol.n_trials, FIG3_TRIALS) if _is_timing(setting) else protocol.n_trials
+        plan.append((setting, trials, steps, protocol.n_problems if setting.n_problems else 1))
+    return plan
+
+
+def _is_timing(setting):
+    return setting.key.startswith("timing-")
+
+
+def _run_setting(setting, problems, n_trials, steps, seed, cache, execution, tracker):
+    """Pooled summaries per learner (trials of every instance together) and mean total time per trial.
+
+    ``execution`` is ``{"n_jobs": ..., "client": ...}`` for :func:`run_experiment` (timing
+    settings always run in this process, alone); ``tracker`` a :class:`WorkProgress` told
+    of each instance as it finishes.
+    """
     learners = _learners(setting.learners)
     folder = cache.directory("runs", {"setting": setting.key, "seed": seed})
     records = {name: [] for name in learners}
-    for i in range(count):
-        problem = _problem(cache, setting, i, seed)
+    computed = {name: 0 for name in learners}
+    where = {"n_jobs": 1, "client": None} if _is_timing(setting) else execution
+    for i, problem in enumerate(problems):
         result = run_experiment(problem, learners, n_trials=n_trials, n_steps=steps, seed=seed, directory=folder,
-                                sigma=REWARD_SIGMA if setting.reward_feedback else None, progress=progress)
+                                sigma=REWARD_SIGMA if setting.reward_feedback else None,
+                                progress=in_terminal(tracker.enabled), **where)
         for name in learners:
             records[name].append(result.records[name])
+            computed[name] += result.n_computed[name]
+        tracker.finished(f"{setting.key} #{i + 1}", computed=any(result.n_computed.values()))
     pooled = {name: summarize(np.concatenate([r.map_correct for r in rs]), np.concatenate([r.accuracy for r in rs]),
                               np.concatenate([r.value_loss for r in rs])) for name, rs in records.items()}
     seconds = {name: float(np.mean(np.concatenate([r.time.sum(axis=1) for r in rs]))) for name, rs in records.items()}
-    return {"summaries": pooled, "seconds_per_trial": seconds, "n_problems": count, "n_trials": n_trials,
-            "n_steps": steps}
+    total = {name: float(sum(r.time.sum() for r in rs)) for name, rs in records.items()}
+    return {"summaries": pooled, "seconds_per_trial": seconds, "n_problems": len(problems), "n_trials": n_trials,
+            "n_steps": steps, "learner_seconds": total, "trials_computed": computed}
 
 
 SINGLED_OUT = 0.05
@@ -295,8 +318,32 @@ def _figure_section(spec, runs, out, figures):
     return Section(f"figure{spec.number}", f"Figure {spec.number}: {spec.title}", tuple(blocks))
 
 
-def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, seed=0, use_cache=True, only=None,
-                  cache_dir=None, progress=True, command=None):
+def _time_section(plan, runs, stages, protocol, execution):
+    """Where the time went: each setting's wall time and each learner's summed query and update time."""
+    rows = []
+    for (setting, trials, steps, count), stage in zip(plan, stages):
+        run = runs[setting.key]
+        learners = ", ".join(f"{name} {fmt(sec, 3)} s" for name, sec in run["learner_seconds"].items())
+        computed = sum(run["trials_computed"].values())
+        rows.append((setting.key, f"{count} x {trials} x {steps}", f"{stage['seconds']:.1f}",
+                     f"{computed} of {count * trials * len(run['learner_seconds'])}", learners))
+    total = sum(stage["seconds"] for stage in stages)
+    where = ("this process" if execution["client"] is None and execution["n_jobs"] == 1 else
+             f"{execution['n_jobs']} local worker processes" if execution["client"] is None else
+             "a Dask cluster")
+    return Section("time", "Where the time goes", (
+        Paragraph(f"Protocol {protocol.name}: {protocol.description}. Runs on {where} (Figure 3's timing runs "
+                  f"always in this process, alone); {total:.1f} s of wall time in the runs, "
+                  f"{format_duration(total)}."),
+        Table(("setting", "instances x trials x queries", "wall (s)", "trials computed", "learners' query and update "
+               "time, summed over trials (s)"), rows,
+              caption="Trials read back from the cache cost no wall time here; the learners' times are those "
+                      "measured when each trial was computed."),
+    ))
+
+
+def build_figures(out="figures", *, protocol="paper", n_trials=None, n_problems=None, n_steps=None, seed=0,
+                  use_cache=True, only=None, cache_dir=None, n_jobs=1, client=None, progress=True, command=None):
     """Regenerate the paper's Figures 1, 2, 3, 4, 8, 10 and 11 and write them with a page comparing numbers.
 
     Parameters
@@ -304,20 +351,33 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     out : path-like, default "figures"
         The folder: ``figures.html`` (self-contained), ``figures.md``, ``figures/*.png|svg``,
         ``data/*.csv``, ``metadata.json``.
-    n_trials : int, default 200
-        Trials per learner and instance (the paper: 200). Figure 3 uses at most
+    protocol : str, default "paper"
+        A name of :data:`gbs_theory.report.protocols.PROTOCOLS`: ``"paper"`` runs the
+        paper's 200 trials per learner and instance and 10 random MDPs per size, ``"quick"``
+        a preview.
+    n_trials : int, optional
+        Overrides the protocol's trials per learner and instance. Figure 3 uses at most
         :data:`FIG3_TRIALS`.
-    n_problems : int, default 10
-        Random MDPs per size (the paper: 10).
+    n_problems : int, optional
+        Overrides the protocol's random MDPs per size.
     n_steps : int, optional
         Cap on the queries per trial (default: each figure's own, 50 or 100).
     seed : int
     use_cache : bool
+        Read back finished runs (and every finished batch of 50 trials of an interrupted
+        one) from the cache; a rerun resumes where the last one stopped.
     only : sequence of str, optional
         Figure numbers to make (default all).
     cache_dir : path-like, optional
+    n_jobs : int, default 1
+        Local worker processes for the trials (joblib).
+    client : dask.distributed.Client, optional
+        Run the trials on this Dask cluster instead (``n_jobs`` is then ignored); the
+        batches come back to this process, which stores them, so the workers need no
+        shared disk.
     progress : bool
-        Bars in a terminal, one line per setting elsewhere (:mod:`gbs_theory.report.progress`).
+        Bars in a terminal, one line per finished run elsewhere, each with an estimate of
+        the time left (:class:`gbs_theory.report.progress.WorkProgress`).
     command : str, optional
 
     Returns
@@ -325,11 +385,15 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     FiguresResult
     """
     owner = "build_figures"
-    n_trials = check_scalar(n_trials, "n_trials", owner, kind=numbers.Integral, low=1)
-    n_problems = check_scalar(n_problems, "n_problems", owner, kind=numbers.Integral, low=1)
-    if n_steps is not None:
-        n_steps = check_scalar(n_steps, "n_steps", owner, kind=numbers.Integral, low=1)
+    if not isinstance(protocol, str) or protocol not in PROTOCOLS:
+        fail("protocol", owner, f"be one of {sorted(PROTOCOLS)}", repr(protocol))
+    overrides = {}
+    for name, value in (("n_trials", n_trials), ("n_problems", n_problems), ("n_steps", n_steps)):
+        if value is not None:
+            overrides[name] = check_scalar(value, name, owner, kind=numbers.Integral, low=1)
+    chosen = PROTOCOLS[protocol].overridden(**overrides)
     seed = check_scalar(seed, "seed", owner, kind=numbers.Integral, low=0)
+    n_jobs = check_scalar(n_jobs, "n_jobs", owner, kind=numbers.Integral, low=1)
     numbers_known = [f.number for f in PAPER_FIGURES]
     if only is not None and (isinstance(only, str) or not set(map(str, only)) <= set(numbers_known)):
         fail("only", owner, f"be a sequence of figure numbers among {numbers_known}", repr(only))
@@ -337,27 +401,42 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     cache = Cache(cache_dir, enabled=use_cache)
     writable_folder(cache.root, "cache_dir", owner)
     wanted = [f for f in PAPER_FIGURES if only is None or f.number in {str(o) for o in only}]
-    figures, stages = {}, []
-    settings = list({s.key: s for f in wanted for s in f.settings}.values())
-    runs = {}
-    bar = progress_bar(len(settings), "figures", "setting", progress)
-    for setting in settings:
-        bar.set_postfix_str(setting.key)
-        start = time.perf_counter()
-        hits = len(cache.hits)
-        trials = min(n_trials, FIG3_TRIALS) if setting.key.startswith("timing-") else n_trials
-        runs[setting.key] = _run_setting(setting, trials, n_steps, seed, n_problems, cache, in_terminal(progress))
-        stages.append({"stage": f"runs {setting.key}", "seconds": time.perf_counter() - start,
-                       "cache": "read back" if len(cache.hits) > hits else "computed"})
-        bar.update()
+    plan = _plan(list({s.key: s for f in wanted for s in f.settings}.values()), chosen)
+    figures, stages, runs = {}, [], {}
+    start = time.perf_counter()
+    bar = progress_bar(sum(count for *_, count in plan), "figures: problems", "problem", progress)
+    problems = {}
+    for setting, _, _, count in plan:
+        problems[setting.key] = []
+        for i in range(count):
+            problems[setting.key].append(_problem(cache, setting, i, seed))
+            bar.update()
     bar.close()
+    stages.append({"stage": "problems", "seconds": time.perf_counter() - start,
+                   "cache": "read back" if cache.hits else "computed"})
+    weights = [estimate_cost(p.hypotheses.n_states, p.hypotheses.n_actions, p.hypotheses.n_hypotheses,
+                             setting.learners, trials, steps)
+               for setting, trials, steps, _ in plan for p in problems[setting.key]]
+    tracker = WorkProgress(weights, "figures: runs", enabled=progress)
+    execution = {"n_jobs": n_jobs, "client": client}
+    run_stages = []
+    for setting, trials, steps, _ in plan:
+        start = time.perf_counter()
+        runs[setting.key] = _run_setting(setting, problems[setting.key], trials, steps, seed, cache, execution,
+                                         tracker)
+        run_stages.append({"stage": f"runs {setting.key}", "seconds": time.perf_counter() - start,
+                           "cache": "computed" if any(runs[setting.key]["trials_computed"].values())
+                           else "read back"})
+    tracker.close()
+    stages += run_stages
     body = [_figure_section(spec, runs, out, figures) for spec in wanted]
     metadata = run_metadata(command or "gbs-theory figures", {
-        "n_trials": n_trials, "n_problems": n_problems, "n_steps": "each figure's" if n_steps is None else n_steps,
+        "protocol": chosen.name, "n_trials": chosen.n_trials, "n_problems": chosen.n_problems,
+        "n_steps": "each figure's" if chosen.n_steps is None else chosen.n_steps,
         "seed": seed, "use_cache": use_cache, "cache_dir": str(cache.root), "reward sigma": REWARD_SIGMA,
-        "figures": " ".join(f.number for f in wanted)})
+        "workers": "Dask cluster" if client is not None else n_jobs, "figures": " ".join(f.number for f in wanted)})
     metadata["stages"] = stages
-    doc = body + [metadata_section(metadata)]
+    doc = body + [_time_section(plan, runs, run_stages, chosen, execution), metadata_section(metadata)]
     title = "gbs-theory: the paper's figures reproduced"
     html_path, md_path = out / "figures.html", out / "figures.md"
     html_path.write_text(to_html(title, doc))
