@@ -593,7 +593,7 @@ def _execute(setup, tasks, n_jobs, client, progress):
 
         setup_future = client.scatter(setup, broadcast=True)
         futures = {client.submit(_run_task, setup_future, s, a, b, pure=False): n for n, s, a, b in tasks}
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             start, stop, arrays = future.result()
             bar.update()
             yield futures[future], start, stop, arrays
