@@ -25,7 +25,8 @@ def rows_first_appearance(packed):
     Parameters
     ----------
     packed : array_like, shape (R, W)
-        Rows compared byte for byte (e.g. ``numpy.packbits`` output, or booleans).
+        Rows compared byte for byte (e.g. ``numpy.packbits`` output, booleans, or floats:
+        ``0.0`` and ``-0.0`` then differ).
 
     Returns
     -------
@@ -42,7 +43,7 @@ def rows_first_appearance(packed):
     ([0, 1], [0, 1, 0])
     """
     packed = np.ascontiguousarray(packed)
-    keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
+    keys = packed.view(np.dtype((np.void, packed.shape[1] * packed.itemsize))).ravel()
     _, first_sorted, inverse_sorted = np.unique(keys, return_index=True, return_inverse=True)
     order = np.argsort(first_sorted, kind="stable")
     rank = np.empty_like(order)

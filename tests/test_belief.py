@@ -7,9 +7,9 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from gbs_theory import AssumptionWarning, InvalidInputError
-from gbs_theory.belief import Belief, Beliefs, action_mass, weighted_prediction
+from gbs_theory.belief import Belief, Beliefs, action_mass, distinct_rows, weighted_prediction
 from gbs_theory.domains import chain_world
-from gbs_theory.hypotheses import HypothesisSpace
+from gbs_theory.hypotheses import HypothesisSpace, rows_first_appearance
 from gbs_theory.noise import NoiseModel
 
 from .strategies import hypothesis_spaces, posteriors
@@ -185,3 +185,35 @@ BAD = [
 def test_bad_inputs(call, message):
     with pytest.raises(InvalidInputError, match=message):
         call()
+
+
+@st.composite
+def _arrays_with_repeated_rows(draw):
+    dtype = draw(st.sampled_from([np.uint8, np.bool_, np.int64, np.float32, np.float64]))
+    width = draw(st.integers(1, 6))
+    base = draw(hnp.arrays(dtype, (draw(st.integers(1, 4)), width), elements=hnp.from_dtype(
+        np.dtype(dtype), allow_nan=False, allow_infinity=True) if np.dtype(dtype).kind == "f" else None))
+    picks = draw(st.lists(st.integers(0, base.shape[0] - 1), min_size=1, max_size=12))
+    return base[picks]
+
+
+@settings(max_examples=200, deadline=None)
+@given(a=_arrays_with_repeated_rows())
+def test_equal_rows_are_grouped_byte_for_byte_in_order_of_first_appearance(a):
+    first, inverse = rows_first_appearance(a)
+    assert inverse.shape == (a.shape[0],)
+    assert np.all(np.diff(first) > 0) and first[0] == 0
+    np.testing.assert_array_equal(a[first][inverse], a)
+    assert np.array_equal(inverse[first], np.arange(first.size))  # each group's first row is its own
+    keys = [row.tobytes() for row in a]
+    assert len(set(keys)) == first.size  # one group per distinct byte string, no more
+    distinct, rows = distinct_rows(a)
+    np.testing.assert_array_equal(distinct[rows], a)
+    assert distinct.shape[0] == (first.size if a.shape[0] > 1 else a.shape[0])
+
+
+def test_rows_of_wide_elements_are_grouped_whole():
+    # 4-byte floats: each row is one key of 8 bytes, not two rows' worth of 4-byte keys
+    a = np.array([[1.0, 2.0], [1.0, 3.0], [1.0, 2.0]], dtype=np.float32)
+    first, inverse = rows_first_appearance(a)
+    assert first.tolist() == [0, 1] and inverse.tolist() == [0, 1, 0]
