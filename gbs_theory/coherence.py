@@ -36,6 +36,14 @@ restricted to a few rows and columns, add the rows and columns that best respond
 restricted solution on the whole matrix, and stop when the certificate closes. It
 terminates (the sets only grow) with the exact value up to the solver's accuracy.
 
+Because the restricted games only grow, the default first attempt keeps one LP model for
+the whole oracle: the maximiser's LP (``max v  s.t.  q^T M >= v 1, 1^T q = 1, q >= 0``, a
+row per cell, its columns written the sparser way as above) solved by HiGHS's dual simplex
+through ``highspy``. A round's new cells are new LP rows, after which the previous basis
+is still dual feasible, so the simplex restarts from it instead of from scratch; ``mu``
+are the duals of the cell rows. On the driver domain the double oracle then needs five to
+seven rounds of (50 hypotheses, 200 cells), each restart a few hundred simplex pivots.
+
 Acceptance and fallback. A solution is accepted by its certificate alone: when the bounds
 recomputed in numpy from ``(mu, q)`` on the unreduced game are finite and at most
 ``gap_tol`` apart, it is accepted whatever status the solver gave (interior point methods
@@ -43,8 +51,11 @@ often report ``optimal_inaccurate`` on these degenerate games with a certificate
 the tolerance); a missing or non-finite ``(mu, q)`` never passes. Otherwise the same method
 (double oracle or direct) is run again from scratch by the next attempt of the chain
 
-1. the ``solver`` argument with ``solver_options`` (default: Clarabel through cvxpy,
-   Clarabel's default settings);
+0. with ``solver=None`` (the default): HiGHS's dual simplex through ``highspy``, one model
+   grown and warm-started round after round as above (``GameSolution.solver`` ``"HIGHS
+   (highspy, warm-started dual simplex)"``);
+1. the ``solver`` argument with ``solver_options`` (Clarabel through cvxpy when ``solver``
+   is None; Clarabel's default settings unless ``solver_options`` says otherwise);
 2. Clarabel through cvxpy with tighter tolerances, more iterations and no equilibration
    (``_CLARABEL_RETUNED``);
 3. HiGHS through :func:`scipy.optimize.linprog` (``method="highs"``) on the same sparse
@@ -54,7 +65,8 @@ the tolerance); a missing or non-finite ``(mu, q)`` never passes. Otherwise the 
 and :class:`~gbs_theory.errors.SolverError` is raised only when every attempt fails,
 naming each attempt, its status and its certificate gap. ``fallback=False`` keeps only
 the first attempt. Each game records its attempts (``GameSolution.attempts``) and the one
-whose certificate was accepted (``GameSolution.solver``).
+whose certificate was accepted (``GameSolution.solver``). ``solver="CLARABEL"`` gives the
+chain 1-3 alone, the method of earlier versions.
 """
 
 import contextlib
@@ -67,6 +79,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import cvxpy as cp
+import highspy
 import numba as nb
 import numpy as np
 import scipy.sparse as sp
@@ -105,8 +118,9 @@ class SolveAttempt:
     Attributes
     ----------
     solver : str
-        ``"CLARABEL"`` (or whichever ``solver`` was asked for, with ``solver_options``),
-        ``"CLARABEL (retuned)"`` or ``"HIGHS (scipy linprog)"``.
+        ``"HIGHS (highspy, warm-started dual simplex)"``, ``"CLARABEL"`` (or whichever
+        ``solver`` was asked for, with ``solver_options``), ``"CLARABEL (retuned)"`` or
+        ``"HIGHS (scipy linprog)"``.
     status : str
         The solver's status for the LP whose solution was certified (the last LP of the
         attempt, e.g. ``"optimal"``, ``"optimal_inaccurate"``, ``"user_limit"``), or what
@@ -265,23 +279,27 @@ class CoherenceResult:
 # Public functions
 
 
-def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle",
-              batch=50, max_rounds=10_000, solver_options=None, fallback=True, n_jobs=None):
+def coherence(hs, solver=None, *, gap_tol=1e-7, exact=False, reduce=True, method="oracle",
+              batch=(50, 200), max_rounds=10_000, solver_options=None, fallback=True, n_jobs=None):
     """The coherence ``c* = max_a c_a`` of ``(X, H)``, each ``c_a`` a certified game value.
 
-    Each action's game is solved by the chain of attempts of the module docstring: (1)
-    ``solver`` with ``solver_options``, (2) Clarabel with tighter tolerances, more
-    iterations and no equilibration, (3) HiGHS through :func:`scipy.optimize.linprog`.
-    The first attempt whose ``(mu, q)``, recomputed on the unreduced game, brackets
-    ``c_a`` within ``gap_tol`` is accepted, whatever status its solver reported.
+    ``c_a`` is the value of the zero-sum game of docs/theory/setting.md (coherence). Each
+    action's game is solved by the chain of attempts of the module docstring: (0) with
+    ``solver=None``, HiGHS's dual simplex through highspy, warm-started across the rounds
+    of the double oracle, (1) ``solver`` with ``solver_options`` (Clarabel when ``solver``
+    is None), (2) Clarabel with tighter tolerances, more iterations and no equilibration,
+    (3) HiGHS through :func:`scipy.optimize.linprog`. The first attempt whose ``(mu, q)``,
+    recomputed on the unreduced game, brackets ``c_a`` within ``gap_tol`` is accepted,
+    whatever status its solver reported.
 
     Parameters
     ----------
     hs : HypothesisSpace
         K hypotheses, N cells, A actions.
-    solver : str, default "CLARABEL"
-        Any LP-capable solver installed for cvxpy (``cvxpy.installed_solvers()``), tried
-        first.
+    solver : str or None, default None
+        None: the warm-started HiGHS attempt first, then Clarabel. Otherwise any
+        LP-capable solver installed for cvxpy (``cvxpy.installed_solvers()``), tried first
+        (``"CLARABEL"`` is the default of earlier versions).
     gap_tol : float, default 1e-7
         Largest accepted certificate width ``upper - lower`` for every action.
     exact : bool, default False
@@ -291,19 +309,24 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
         Remove duplicate and dominated rows and columns before solving.
     method : {"oracle", "direct"}, default "oracle"
         Double oracle (row and column generation) or one LP on the (reduced) game.
-    batch : int, default 50
-        Rows and columns added per round of the double oracle.
+    batch : int or (int, int), default (50, 200)
+        Rows and columns added per round of the double oracle (an int: as many of each).
+        The oracle starts from ``4 * rows`` rows and ``columns`` columns. Spaces have far
+        more cells than hypotheses, and adding more cells per round means fewer rounds.
     max_rounds : int, default 10000
         Limit on the rounds of the double oracle, per attempt.
     solver_options : dict, optional
-        Passed to ``cvxpy.Problem.solve`` in the first attempt only (e.g. Clarabel's
-        ``max_iter``, ``tol_gap_abs``).
+        Passed to ``cvxpy.Problem.solve`` in the attempt of ``solver`` only (e.g.
+        Clarabel's ``max_iter``, ``tol_gap_abs``); with ``solver=None`` that is the
+        Clarabel attempt after the warm-started one.
     fallback : bool, default True
         Whether to go on along the chain when the first attempt's certificate fails;
-        with ``False`` only ``solver`` is tried.
+        with ``False`` only the first attempt is made (the warm-started HiGHS one when
+        ``solver`` is None, else ``solver``).
     n_jobs : int or None, default None
-        Threads solving the A games at once (``None``: one per core, at most A). Clarabel
-        and numpy release the GIL; the result does not depend on ``n_jobs``.
+        Threads solving the A games at once (``None``: one per core, at most A). HiGHS,
+        Clarabel, numpy and the domination kernel release the GIL; the result does not
+        depend on ``n_jobs``.
 
     Returns
     -------
@@ -336,7 +359,9 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
     n_jobs = check_scalar(n_jobs, "n_jobs", owner, kind=numbers.Integral, low=1)
     start = time.perf_counter()
     with _quiet_cvxpy(), ThreadPoolExecutor(max_workers=n_jobs) as pool:
-        games = tuple(pool.map(lambda a: _solve(hs.signs[:, :, a], **options), range(hs.n_actions)))
+        # Each action's matrix as a contiguous copy: every pass over a strided view is slower.
+        games = tuple(pool.map(lambda a: _solve(np.ascontiguousarray(hs.signs[:, :, a]), **options),
+                               range(hs.n_actions)))
     lower = np.array([g.lower for g in games])
     upper = np.array([g.upper for g in games])
     per_action = np.array([g.value for g in games])
@@ -345,8 +370,8 @@ def coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, 
                            gap=float((upper - lower).max()), games=games, wall_time=time.perf_counter() - start)
 
 
-def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=50,
-                    max_rounds=10_000, solver_options=None, fallback=True):
+def nowak_coherence(hs, solver=None, *, gap_tol=1e-7, exact=False, reduce=True, method="oracle",
+                    batch=(50, 200), max_rounds=10_000, solver_options=None, fallback=True):
     """Nowak's (2011) coherence ``min_mu max_h |sum_i h([x]_i) mu(X_i)|``, for two actions.
 
     Nowak's hypotheses are binary, ``h : X -> {-1, +1}``. A space with two actions and
@@ -400,8 +425,8 @@ def nowak_coherence(hs, solver="CLARABEL", *, gap_tol=1e-7, exact=False, reduce=
         return _solve(np.concatenate([hs.signs[:, :, 1], hs.signs[:, :, 0]]), **options)
 
 
-def solve_game(payoff, *, solver="CLARABEL", gap_tol=1e-7, exact=False, reduce=True, method="oracle", batch=50,
-               max_rounds=10_000, solver_options=None, fallback=True):
+def solve_game(payoff, *, solver=None, gap_tol=1e-7, exact=False, reduce=True, method="oracle",
+               batch=(50, 200), max_rounds=10_000, solver_options=None, fallback=True):
     """Solve and certify the zero-sum game with the +-1 payoff matrix ``payoff`` (R, C).
 
     The row player maximises, the column player minimises. See :func:`coherence` for
@@ -451,7 +476,7 @@ def _solve(G, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_
         cert, _ = _certificate(G, mu, q, exact)
         return GameSolution(**cert, method=name, status="exact", reduced_shape=(R, C), n_solves=0, solve_time=0.0)
     rows, cols = _reduce(G) if reduce else (np.arange(R), np.arange(C))
-    sub = G[np.ix_(rows, cols)]
+    sub = _submatrix(G, rows, cols)
     attempts = []
     for lp in _chain(solver, solver_options or {}, fallback):
         try:
@@ -507,14 +532,20 @@ def reduce_game(payoff):
 
 
 def _reduce(G):
+    """Alternate the (cheap) row and the (costly) column passes, each only when the other removed something."""
     rows, cols = np.arange(G.shape[0]), np.arange(G.shape[1])
-    while True:
-        sub = G[np.ix_(rows, cols)]
-        keep_cols = _undominated_columns(sub)
-        keep_rows = _undominated_columns(-sub[:, keep_cols].T)
-        if keep_cols.all() and keep_rows.all():
-            return rows, cols
-        rows, cols = rows[keep_rows], cols[keep_cols]
+    check_rows = check_cols = True
+    while check_rows or check_cols:
+        sub = _submatrix(G, rows, cols)
+        if check_rows:
+            keep = _undominated_columns((sub > 0).T)
+            rows, check_rows = rows[keep], False
+            check_cols |= not keep.all()
+        else:
+            keep = _undominated_columns(sub < 0)
+            cols, check_cols = cols[keep], False
+            check_rows = not keep.all()
+    return rows, cols
 
 
 # ---------------------------------------------------------------------------------------
@@ -527,19 +558,25 @@ def _check_space(hs, owner):
 
 
 def _check_options(owner, solver, gap_tol, exact, reduce, method, batch, max_rounds, solver_options, fallback):
-    if not isinstance(solver, str) or solver.upper() not in cp.installed_solvers():
-        fail("solver", owner, f"be one of the installed cvxpy solvers {cp.installed_solvers()}", repr(solver))
+    if solver is not None and (not isinstance(solver, str) or solver.upper() not in cp.installed_solvers()):
+        fail("solver", owner, f"be None or one of the installed cvxpy solvers {cp.installed_solvers()}",
+             repr(solver))
     gap_tol = check_scalar(gap_tol, "gap_tol", owner, low=0, low_inclusive=False)
     for name, flag in (("exact", exact), ("reduce", reduce), ("fallback", fallback)):
         if not isinstance(flag, (bool, np.bool_)):
             fail(name, owner, "be a bool", repr(flag))
     if method not in _METHODS:
         fail("method", owner, f"be one of {', '.join(map(repr, _METHODS))}", repr(method))
-    batch = check_scalar(batch, "batch", owner, kind=numbers.Integral, low=1)
+    if isinstance(batch, (tuple, list)) and len(batch) == 2:
+        batch = tuple(check_scalar(b, "batch", owner, kind=numbers.Integral, low=1) for b in batch)
+    elif isinstance(batch, (tuple, list)):
+        fail("batch", owner, "be an int or a pair of ints (rows, columns)", repr(batch))
+    else:
+        batch = (check_scalar(batch, "batch", owner, kind=numbers.Integral, low=1),) * 2
     max_rounds = check_scalar(max_rounds, "max_rounds", owner, kind=numbers.Integral, low=1)
     if solver_options is not None and not isinstance(solver_options, dict):
         fail("solver_options", owner, "be a dict or None", f"an object of type {type(solver_options).__name__}")
-    return dict(solver=solver.upper(), gap_tol=gap_tol, exact=bool(exact), reduce=bool(reduce), method=method,
+    return dict(solver=solver and solver.upper(), gap_tol=gap_tol, exact=bool(exact), reduce=bool(reduce), method=method,
                 batch=batch, max_rounds=max_rounds, solver_options=solver_options, fallback=bool(fallback))
 
 
@@ -595,8 +632,10 @@ def _certificate(G, mu, q, exact):
     fields = {"mu": mu, "q": q, "exact_lower": None, "exact_upper": None, "value": nan, "lower": nan, "upper": nan}
     if not (np.isfinite(mu).all() and np.isfinite(q).all()):
         return fields, nan
-    row_pay = G @ mu
-    col_pay = q @ G
+    # Every row and column of G is evaluated; the terms of zero weight, exact zeros, are skipped.
+    mu_support, q_support = np.flatnonzero(mu), np.flatnonzero(q)
+    row_pay = G[:, mu_support].astype(np.float64) @ mu[mu_support]
+    col_pay = q[q_support] @ G[q_support].astype(np.float64)
     upper, lower = float(row_pay.max()), float(col_pay.min())
     fields |= {"value": 0.5 * (lower + upper), "lower": lower, "upper": upper}
     if not exact:
@@ -646,8 +685,16 @@ class _AttemptFailed(Exception):
         self.status = status
 
 
+_WARM_HIGHS = "HIGHS (highspy, warm-started dual simplex)"
+
+
 def _chain(solver, solver_options, fallback):
     """The attempts of the module docstring, each a fresh LP solver keeping its own counts."""
+    if solver is None:
+        yield _WarmHighsLP(_WARM_HIGHS)
+        if not fallback:
+            return
+        solver = "CLARABEL"
     yield _CvxpyLP(solver, solver, solver_options, user_options=True)
     if fallback:
         yield _CvxpyLP("CLARABEL (retuned)", "CLARABEL", _CLARABEL_RETUNED, user_options=False)
@@ -668,12 +715,14 @@ class _LP:
         self.solve_time = 0.0
         self.status = None
 
-    def solve(self, G):
-        """``(mu, q)`` of the game ``G`` (R, C) as distributions, whatever the status, if finite.
+    def solve(self, G, rows=None, cols=None):
+        """``(mu, q)`` of the game ``G[rows][:, cols]`` as distributions, whatever the status, if finite.
 
-        Raises ``_AttemptFailed`` when the solver returned no finite strategies.
+        ``rows`` and ``cols`` (increasing indices; all of ``G`` when None) restrict the game
+        ``G`` (R, C); ``mu`` and ``q`` follow their order. Raises ``_AttemptFailed`` when the
+        solver returned no finite strategies.
         """
-        mu, q, status, seconds = self._run(G)
+        mu, q, status, seconds = self._run_restricted(G, rows, cols)
         self.n_solves += 1
         self.n_not_optimal += status != "optimal"
         self.solve_time += seconds
@@ -684,6 +733,9 @@ class _LP:
         if not (np.isfinite(mu).all() and np.isfinite(q).all()):
             raise _AttemptFailed(f"{status} (non-finite strategies)")
         return mu, q
+
+    def _run_restricted(self, G, rows, cols):
+        return self._run(G if rows is None else G[np.ix_(rows, cols)])
 
 
 def _value_rows(G):
@@ -742,38 +794,129 @@ class _HighsLP(_LP):
         return res.x[:C], -res.ineqlin.marginals, status, seconds
 
 
+class _WarmHighsLP(_LP):
+    """The maximiser's LP solved by HiGHS's dual simplex through highspy, one model grown round after round.
+
+    Variables ``(v, q)``: maximise ``v`` subject to ``1^T q = 1``, ``q >= 0`` and one row
+    ``v <= (q^T G)_c`` per column (cell) ``c`` of the restricted game, written with whichever
+    of its +1 or -1 entries are fewer in the whole game (``(q^T G)_c = 2 q^T P_c - 1 =
+    1 - 2 q^T (1 - P)_c``, ``P = (G > 0)``); ``mu`` is minus the duals of those rows. The
+    double oracle only adds rows and columns to the restricted game, so the model keeps
+    its basis: a new cell is a new LP row, after which the previous basis is still dual
+    feasible and the dual simplex goes on from it, and a new hypothesis a new LP column.
+    A request for a game that is not a superset of the model's starts a new model.
+    """
+
+    def __init__(self, name):
+        super().__init__(name)
+        self._G = None
+
+    def _run_restricted(self, G, rows, cols):
+        if rows is None:
+            rows, cols = np.arange(G.shape[0]), np.arange(G.shape[1])
+        if self._G is not G or self._row_ids.size > rows.size or self._col_ids.size > cols.size:
+            self._new_model(G)
+        new_rows, new_cols = rows[~self._has_row[rows]], cols[~self._has_col[cols]]
+        if self._row_ids.size + new_rows.size != rows.size or self._col_ids.size + new_cols.size != cols.size:
+            self._new_model(G)
+            new_rows, new_cols = rows, cols
+        self._add_hypotheses(G, new_rows)
+        self._add_cells(G, new_cols)
+        start = time.perf_counter()
+        run_status = self._highs.run()
+        seconds = time.perf_counter() - start
+        model_status = self._highs.getModelStatus()
+        if run_status == highspy.HighsStatus.kError:
+            status = "solver_error"
+        elif model_status == highspy.HighsModelStatus.kOptimal:
+            status = "optimal"
+        else:
+            status = self._highs.modelStatusToString(model_status).lower()
+        solution = self._highs.getSolution()
+        if not (solution.value_valid and solution.dual_valid):
+            return None, None, status, seconds
+        q, mu = np.zeros(G.shape[0]), np.zeros(G.shape[1])
+        q[self._row_ids] = np.asarray(solution.col_value)[1:]
+        mu[self._col_ids] = -np.asarray(solution.row_dual)[1:]
+        return mu[cols], q[rows], status, seconds
+
+    def _new_model(self, G):
+        R, C = G.shape
+        self._G = G
+        self._use_minus = (G < 0).sum(axis=0) <= R / 2
+        self._has_row, self._has_col = np.zeros(R, dtype=bool), np.zeros(C, dtype=bool)
+        self._row_ids, self._col_ids = np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        # highspy.Highs, the modelling wrapper around this class, prints a banner on stdout
+        # and calls back into Python during the solve; the LP needs neither.
+        self._highs = highspy._Highs()
+        for option, value in (("output_flag", False), ("solver", "simplex"), ("simplex_strategy", 1)):
+            self._highs.setOptionValue(option, value)
+        none = np.zeros(0, dtype=np.int32)
+        inf = highspy.kHighsInf
+        self._highs.addCols(1, np.array([-1.0]), np.array([-inf]), np.array([inf]), 0, none, none, np.zeros(0))
+        self._highs.addRows(1, np.array([1.0]), np.array([1.0]), 0, none, none, np.zeros(0))
+
+    def _coefficients(self, G, rows, cols):
+        """The coefficients (rows.size, cols.size) of ``q_h`` in the row of cell ``c``."""
+        block = G[np.ix_(rows, cols)]
+        return np.where(self._use_minus[cols], 2.0 * (block < 0), -2.0 * (block > 0))
+
+    def _add_hypotheses(self, G, rows):
+        if rows.size == 0:
+            return
+        n = rows.size
+        entries = sp.csc_matrix(np.vstack([np.ones((1, n)), self._coefficients(G, rows, self._col_ids).T]))
+        self._highs.addCols(n, np.zeros(n), np.zeros(n), np.full(n, highspy.kHighsInf), entries.nnz,
+                            entries.indptr[:-1].astype(np.int32), entries.indices.astype(np.int32), entries.data)
+        self._has_row[rows] = True
+        self._row_ids = np.r_[self._row_ids, rows]
+
+    def _add_cells(self, G, cols):
+        if cols.size == 0:
+            return
+        n = cols.size
+        entries = sp.csr_matrix(np.hstack([np.ones((n, 1)), self._coefficients(G, self._row_ids, cols).T]))
+        self._highs.addRows(n, np.full(n, -highspy.kHighsInf), np.where(self._use_minus[cols], 1.0, -1.0), entries.nnz,
+                            entries.indptr[:-1].astype(np.int32), entries.indices.astype(np.int32), entries.data)
+        self._has_col[cols] = True
+        self._col_ids = np.r_[self._col_ids, cols]
+
+
 def _double_oracle(G, lp, batch, max_rounds, gap_tol):
     """Row and column generation: grow a restricted game until its solution certifies the whole game.
 
-    Restricted solutions are used whatever their status; when one is too inaccurate to
-    make progress the oracle stops early and the certificate on the whole game judges it.
+    ``batch = (rows, columns)`` added per round. Restricted solutions are used whatever
+    their status; when one is too inaccurate to make progress the oracle stops early and
+    the certificate on the whole game judges it. The payoffs of the best responses are
+    computed from the supports of the restricted strategies only.
     """
     R, C = G.shape
-    Gf = G.astype(np.float64)
+    row_batch, col_batch = batch
     in_rows = np.zeros(R, dtype=bool)
     in_cols = np.zeros(C, dtype=bool)
-    # Start from the 4 * batch rows with the largest sums and the columns that best respond
-    # to the uniform mixture of them (fewer rounds than growing from a single row).
-    start = np.argsort(-Gf.sum(axis=1), kind="stable")[:4 * batch]
+    # Start from the 4 * row_batch rows with the largest sums and the columns that best
+    # respond to the uniform mixture of them (fewer rounds than growing from a single row).
+    start = np.argsort(-G.sum(axis=1, dtype=np.int64), kind="stable")[:4 * row_batch]
     in_rows[start] = True
-    in_cols[np.argsort(Gf[start].mean(axis=0), kind="stable")[:batch]] = True
+    in_cols[np.argsort(G[start].mean(axis=0), kind="stable")[:col_batch]] = True
     margin = gap_tol / 4
     for _ in range(max_rounds):
         rows, cols = np.flatnonzero(in_rows), np.flatnonzero(in_cols)
-        mu_s, q_s = lp.solve(G[np.ix_(rows, cols)])
-        mu = np.zeros(C)
-        mu[cols] = mu_s
-        q = np.zeros(R)
-        q[rows] = q_s
-        row_pay, col_pay = Gf @ mu, q @ Gf
+        mu_s, q_s = lp.solve(G, rows, cols)
+        row_pay = G[:, cols].astype(np.float64) @ mu_s
+        support = q_s > 0
+        col_pay = q_s[support] @ G[rows[support]].astype(np.float64)
         upper, lower = row_pay.max(), col_pay.min()
-        if upper - lower <= gap_tol / 2:
-            return mu, q
-        value = row_pay[rows].max()
-        new_rows = _best(-row_pay, ~in_rows & (row_pay > value + margin), batch)
-        new_cols = _best(col_pay, ~in_cols & (col_pay < col_pay[cols].min() - margin), batch)
+        new_rows = new_cols = np.zeros(0, dtype=np.int64)
+        if upper - lower > gap_tol / 2:
+            value = row_pay[rows].max()
+            new_rows = _best(-row_pay, ~in_rows & (row_pay > value + margin), row_batch)
+            new_cols = _best(col_pay, ~in_cols & (col_pay < col_pay[cols].min() - margin), col_batch)
         if new_rows.size == 0 and new_cols.size == 0:
-            return mu, q  # nothing left to add; the certificate judges the gap
+            # Closed, or nothing left to add (the certificate judges the gap).
+            mu, q = np.zeros(C), np.zeros(R)
+            mu[cols], q[rows] = mu_s, q_s
+            return mu, q
         in_rows[new_rows] = True
         in_cols[new_cols] = True
     raise _AttemptFailed(f"max_rounds={max_rounds} reached (last status {lp.status})")
@@ -791,21 +934,34 @@ def _best(score, allowed, n):
 # Domination
 
 
-def _undominated_columns(G):
-    """Boolean mask of the columns of ``G`` (R, C) that no other column is entrywise ``<=`` to.
+def _undominated_columns(minus):
+    """Boolean mask of the columns ``i`` of ``minus`` (R, C) whose set of True rows no other column's contains.
 
-    Identical columns keep their first copy. Column ``j <= i`` entrywise iff ``G[e, j] = -1``
-    wherever ``G[e, i] = -1``, i.e. ``j`` lies in the intersection over those rows ``e``
-    of ``Z_e = {j : G[e, j] = -1}`` (which always holds ``i``); the intersection is
-    computed on bitsets and stops as soon as it holds ``i`` alone.
+    With ``minus = (G < 0)`` these are the columns of ``G`` that no other column is
+    entrywise ``<=`` to; with ``minus = (G > 0).T``, the rows of ``G`` that no other row is
+    entrywise ``>=`` to. Identical columns keep their first copy. Column ``j <= i``
+    entrywise iff ``G[e, j] = -1`` wherever ``G[e, i] = -1``, i.e. ``j`` lies in the
+    intersection over those rows ``e`` of ``Z_e = {j : G[e, j] = -1}`` (which always holds
+    ``i``); the intersection is computed on bitsets and stops as soon as it holds ``i``
+    alone. The rows are taken in increasing order of ``|Z_e|``, which empties the
+    intersection soonest (the result does not depend on the order).
     """
-    first, _ = rows_first_appearance(G.T < 0)
-    keep = np.zeros(G.shape[1], dtype=bool)
+    first, _ = rows_first_appearance(np.packbits(minus, axis=0).T)
+    keep = np.zeros(minus.shape[1], dtype=bool)
     keep[first] = True
-    minus = G[:, first] < 0  # (R, C') once duplicates are merged
-    dominated = _dominated_kernel(_pack(minus), np.ascontiguousarray(minus.T))
+    if first.size < minus.shape[1]:
+        minus = minus[:, first]  # (R, C') once duplicates are merged
+    order = np.argsort(minus.sum(axis=1), kind="stable")
+    dominated = _dominated_kernel(_pack(minus), np.ascontiguousarray(minus.T), order)
     keep[first[dominated]] = False
     return keep
+
+
+def _submatrix(G, rows, cols):
+    """``G[rows][:, cols]``, without a copy along an axis kept whole."""
+    if rows.size < G.shape[0]:
+        G = G[rows]
+    return G if cols.size == G.shape[1] else G[:, cols]
 
 
 def _pack(B):
@@ -818,13 +974,13 @@ def _pack(B):
     return padded.view("<u8").astype(np.uint64).reshape(R, W)
 
 
-@nb.njit(cache=True)
-def _dominated_kernel(zero_sets, minus_t):
+@nb.njit(cache=True, nogil=True)
+def _dominated_kernel(zero_sets, minus_t, order):
     """For each column ``i``: whether the intersection of ``Z_e`` over its -1 rows holds more than ``i``.
 
     ``zero_sets`` (R, W) holds the bitsets ``Z_e``, ``minus_t`` (C, R) the -1 pattern of
-    each column. Only the words still non-zero are intersected, so the cost falls as the
-    intersection empties out.
+    each column, ``order`` (R,) the order in which the rows are intersected. Only the words
+    still non-zero are intersected, so the cost falls as the intersection empties out.
     """
     W = zero_sets.shape[1]
     n_cols, R = minus_t.shape
@@ -838,7 +994,7 @@ def _dominated_kernel(zero_sets, minus_t):
             acc[w] = ~np.uint64(0) if bits == 64 else (np.uint64(1) << np.uint64(bits)) - np.uint64(1)
             active[n_active] = w
             n_active += 1
-        for e in range(R):
+        for e in order:
             if not minus_t[i, e]:
                 continue
             kept = 0

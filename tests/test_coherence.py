@@ -3,6 +3,7 @@
 See docs/theory/setting.md (coherence) and docs/theory/claims.md, claims 9 and 11.
 """
 
+import re
 import sys
 from fractions import Fraction
 
@@ -21,6 +22,8 @@ from gbs_theory.neighborhood import is_k_neighborly
 from .strategies import hypothesis_spaces, one_neighborly_sign_tables, pm_one_matrices
 
 GAP_TOL = 1e-7
+# The first attempt of the default chain (solver=None).
+WARM = "HIGHS (highspy, warm-started dual simplex)"
 # The module, not the function of the same name that gbs_theory re-exports.
 coherence_module = sys.modules["gbs_theory.coherence"]
 
@@ -187,7 +190,7 @@ CYCLIC_PLUS_ONE = np.array([[1, 1, -1], [-1, 1, 1], [1, -1, 1], [-1, -1, 1]])
 def test_a_certificate_is_accepted_whatever_the_status():
     # Clarabel starts from the uniform strategies, which solve the cyclic game exactly:
     # stopped after one iteration (status user_limit) its certificate is already closed.
-    sol = solve_game(CYCLIC, solver_options={"max_iter": 1})
+    sol = solve_game(CYCLIC, solver="CLARABEL", solver_options={"max_iter": 1})
     assert sol.status == "user_limit" and sol.solver == "CLARABEL"
     assert [(a.solver, a.status, a.n_solves, a.n_not_optimal) for a in sol.attempts] == [
         ("CLARABEL", "user_limit", 1, 1)]
@@ -195,7 +198,8 @@ def test_a_certificate_is_accepted_whatever_the_status():
 
 
 def test_a_wide_certificate_falls_back_to_the_next_attempt():
-    sol = solve_game(CYCLIC_PLUS_ONE, solver_options={"max_iter": 1}, reduce=False, method="direct")
+    sol = solve_game(CYCLIC_PLUS_ONE, solver="CLARABEL", solver_options={"max_iter": 1}, reduce=False,
+                     method="direct")
     first, second = sol.attempts
     assert (first.solver, first.status) == ("CLARABEL", "user_limit") and first.gap > GAP_TOL
     assert second.solver == sol.solver == "CLARABEL (retuned)" and second.gap <= GAP_TOL
@@ -204,14 +208,15 @@ def test_a_wide_certificate_falls_back_to_the_next_attempt():
 
 def test_without_fallback_a_wide_certificate_raises_naming_the_attempt():
     with pytest.raises(SolverError, match=r"CLARABEL returned status 'user_limit', certificate gap 0\.\d+\. "):
-        solve_game(CYCLIC_PLUS_ONE, solver_options={"max_iter": 1}, reduce=False, method="direct", fallback=False)
+        solve_game(CYCLIC_PLUS_ONE, solver="CLARABEL", solver_options={"max_iter": 1}, reduce=False, method="direct",
+                   fallback=False)
 
 
 def test_certificate_wider_than_tolerance_raises():
     with pytest.raises(SolverError, match=r"No attempt certified the value of the 3 x 3 game \(reduced to 3 x 3, "
                                           r"method 'oracle'\) within gap_tol=1e-300: CLARABEL returned status "
                                           r"'optimal', certificate gap [0-9.e-]+\. "):
-        solve_game(CYCLIC, gap_tol=1e-300, fallback=False)
+        solve_game(CYCLIC, solver="CLARABEL", gap_tol=1e-300, fallback=False)
 
 
 def test_every_attempt_failing_raises_naming_each():
@@ -219,7 +224,7 @@ def test_every_attempt_failing_raises_naming_each():
     with pytest.raises(SolverError) as info:
         solve_game(CYCLIC_PLUS_ONE, reduce=False, batch=1, max_rounds=1)
     message = str(info.value)
-    for name in ("CLARABEL", "CLARABEL (retuned)", "HIGHS (scipy linprog)"):
+    for name in (WARM, "CLARABEL", "CLARABEL (retuned)", "HIGHS (scipy linprog)"):
         assert f"{name} returned status 'max_rounds=1 reached (last status optimal)', certificate gap nan" in message
 
 
@@ -228,14 +233,99 @@ def test_a_non_finite_solution_never_passes(monkeypatch, bad):
     def broken(self, G):
         return np.full(G.shape[1], bad), np.full(G.shape[0], bad), "optimal", 0.0
 
+    def broken_restricted(self, G, rows, cols):
+        return broken(self, G if rows is None else G[np.ix_(rows, cols)])
+
+    monkeypatch.setattr(coherence_module._WarmHighsLP, "_run_restricted", broken_restricted)
     monkeypatch.setattr(coherence_module._CvxpyLP, "_run", broken)
     sol = solve_game(CYCLIC)
-    assert [a.status for a in sol.attempts[:2]] == ["optimal (non-finite strategies)"] * 2
+    assert [a.solver for a in sol.attempts] == [WARM, "CLARABEL", "CLARABEL (retuned)", "HIGHS (scipy linprog)"]
+    assert [a.status for a in sol.attempts[:3]] == ["optimal (non-finite strategies)"] * 3
     assert sol.solver == "HIGHS (scipy linprog)" and sol.value == pytest.approx(1 / 3, abs=1e-9)
     monkeypatch.setattr(coherence_module._HighsLP, "_run", broken)
     with pytest.raises(SolverError, match="HIGHS \\(scipy linprog\\) returned status 'optimal \\(non-finite "
                                           "strategies\\)', certificate gap nan"):
         solve_game(CYCLIC)
+
+
+def _skewed(run):
+    """A warm-started solver whose strategies are finite distributions but put all mass on one strategy."""
+    def skewed(self, G, rows, cols):
+        mu, q, status, seconds = run(self, G, rows, cols)
+        return np.eye(mu.size)[0], np.eye(q.size)[0], status, seconds
+    return skewed
+
+
+@pytest.mark.parametrize("method", ["oracle", "direct"])
+def test_the_warm_path_is_judged_by_its_certificate_and_falls_back(monkeypatch, method):
+    monkeypatch.setattr(coherence_module._WarmHighsLP, "_run_restricted",
+                        _skewed(coherence_module._WarmHighsLP._run_restricted))
+    sol = solve_game(CYCLIC_PLUS_ONE, reduce=False, method=method)
+    first = sol.attempts[0]
+    assert first.solver == WARM and first.status == "optimal"
+    assert not first.gap <= GAP_TOL  # wide (direct) or none at all (the oracle found nothing to add)
+    assert sol.solver == "CLARABEL" and len(sol.attempts) == 2
+    assert sol.gap <= GAP_TOL and sol.value == pytest.approx(1 / 3, abs=1e-9)
+    with pytest.raises(SolverError, match=f"{re.escape(WARM)} returned status 'optimal', certificate gap "):
+        solve_game(CYCLIC_PLUS_ONE, reduce=False, method=method, fallback=False)
+
+
+def test_the_default_chain_puts_the_warm_path_first():
+    sol = solve_game(CYCLIC_PLUS_ONE, reduce=False)
+    assert [a.solver for a in sol.attempts] == [WARM] and sol.solver == WARM and sol.status == "optimal"
+    assert sol.value == pytest.approx(1 / 3, abs=1e-12) and sol.gap <= 1e-12
+    explicit = solve_game(CYCLIC_PLUS_ONE, reduce=False, solver="CLARABEL")
+    assert [a.solver for a in explicit.attempts] == ["CLARABEL"]
+
+
+def test_solver_options_reach_clarabel_after_the_warm_path(monkeypatch):
+    # A wide warm certificate hands over to Clarabel, which is stopped after one iteration
+    # (status user_limit): on the cyclic game its starting point is already optimal.
+    monkeypatch.setattr(coherence_module._WarmHighsLP, "_run_restricted",
+                        _skewed(coherence_module._WarmHighsLP._run_restricted))
+    sol = solve_game(CYCLIC, solver_options={"max_iter": 1}, method="direct")
+    assert [(a.solver, a.status) for a in sol.attempts] == [(WARM, "optimal"), ("CLARABEL", "user_limit")]
+
+
+@given(pm_one_matrices(max_rows=9, max_cols=12, min_side=2), st.data())
+def test_a_grown_warm_model_solves_each_restricted_game(G, data):
+    # The model is grown in place over nested restricted games (and rebuilt for one that is
+    # not a superset); each solution is certified against the restricted game itself.
+    R, C = G.shape
+    lp = coherence_module._WarmHighsLP("warm")
+    rows, cols = np.zeros(R, dtype=bool), np.zeros(C, dtype=bool)
+    n_games = data.draw(st.integers(1, 4))
+    for _ in range(n_games):
+        rows[data.draw(st.lists(st.integers(0, R - 1), min_size=1, max_size=R))] = True
+        cols[data.draw(st.lists(st.integers(0, C - 1), min_size=1, max_size=C))] = True
+        if data.draw(st.booleans()):  # occasionally a game that is not a superset
+            rows[data.draw(st.integers(0, R - 1))] = False
+            rows[data.draw(st.integers(0, R - 1))] = True
+        r, c = np.flatnonzero(rows), np.flatnonzero(cols)
+        mu, q = lp.solve(G, r, c)
+        sub = G[np.ix_(r, c)].astype(float)
+        assert mu.shape == (c.size,) and q.shape == (r.size,)
+        assert (sub @ mu).max() - (q @ sub).min() <= 1e-9
+        assert (sub @ mu).max() == pytest.approx(reference_value(sub), abs=1e-9)
+    assert lp.n_solves == n_games and lp.n_not_optimal == 0
+
+
+@given(pm_one_matrices(max_rows=12, max_cols=40, min_side=1), st.integers(1, 3), st.integers(1, 5))
+def test_warm_oracle_matches_plain_highs_on_random_games(G, row_batch, col_batch):
+    sol = solve_game(G, batch=(row_batch, col_batch))
+    assert sol.gap <= GAP_TOL and sol.lower <= sol.value <= sol.upper
+    assert sol.value == pytest.approx(reference_value(G), abs=1e-7)
+    assert -1.0 <= sol.value <= 1.0
+    assert sol.solver in (WARM, "exact")
+
+
+@given(small_spaces)
+def test_the_warm_path_and_clarabel_agree(hs):
+    warm, clarabel = coherence(hs), coherence(hs, solver="CLARABEL")
+    np.testing.assert_allclose(warm.per_action, clarabel.per_action, rtol=0, atol=GAP_TOL)
+    assert -1.0 <= warm.c_star <= 1.0
+    assert all(g.solver in (WARM, "exact") for g in warm.games)
+    assert all(g.solver != WARM for g in clarabel.games)
 
 
 @given(small_spaces)
@@ -258,7 +348,7 @@ BAD_CALLS = [
     pytest.param(lambda: coherence([1, 2]), InvalidInputError, "The 'hs' parameter of coherence must be a "
                  "HypothesisSpace; got an object of type list instead.", id="hs-type"),
     pytest.param(lambda: coherence(CHAIN, solver="NOPE"), InvalidInputError, "The 'solver' parameter of coherence "
-                 "must be one of the installed cvxpy solvers", id="solver"),
+                 "must be None or one of the installed cvxpy solvers", id="solver"),
     pytest.param(lambda: coherence(CHAIN, gap_tol=0.0), InvalidInputError, "The 'gap_tol' parameter of coherence "
                  "must satisfy 0 < gap_tol; got 0.0 instead.", id="gap-tol"),
     pytest.param(lambda: coherence(CHAIN, exact=1), InvalidInputError, "The 'exact' parameter of coherence must be "
@@ -267,6 +357,10 @@ BAD_CALLS = [
                  "coherence must be one of 'oracle', 'direct'; got 'simplex' instead.", id="method"),
     pytest.param(lambda: coherence(CHAIN, batch=0), InvalidInputError, "The 'batch' parameter of coherence must "
                  "satisfy 1 <= batch; got 0 instead.", id="batch"),
+    pytest.param(lambda: coherence(CHAIN, batch=(3, 0)), InvalidInputError, "The 'batch' parameter of coherence "
+                 "must satisfy 1 <= batch; got 0 instead.", id="batch-pair"),
+    pytest.param(lambda: coherence(CHAIN, batch=(1, 2, 3)), InvalidInputError, "The 'batch' parameter of coherence "
+                 "must be an int or a pair of ints (rows, columns); got (1, 2, 3) instead.", id="batch-length"),
     pytest.param(lambda: coherence(CHAIN, fallback="yes"), InvalidInputError, "The 'fallback' parameter of "
                  "coherence must be a bool; got 'yes' instead.", id="fallback"),
     pytest.param(lambda: coherence(CHAIN, solver_options=[1]), InvalidInputError, "The 'solver_options' parameter "
