@@ -820,8 +820,8 @@ class _WarmHighsLP(_LP):
         if self._row_ids.size + new_rows.size != rows.size or self._col_ids.size + new_cols.size != cols.size:
             self._new_model(G)
             new_rows, new_cols = rows, cols
-        self._add_hypotheses(G, new_rows)
-        self._add_cells(G, new_cols)
+        if not (self._add_hypotheses(G, new_rows) and self._add_cells(G, new_cols)):
+            return None, None, "solver_error (model update refused)", 0.0
         start = time.perf_counter()
         run_status = self._highs.run()
         seconds = time.perf_counter() - start
@@ -862,24 +862,30 @@ class _WarmHighsLP(_LP):
         return np.where(self._use_minus[cols], 2.0 * (block < 0), -2.0 * (block > 0))
 
     def _add_hypotheses(self, G, rows):
+        """Add ``q_h`` for the rows ``h`` of ``G`` as LP columns; whether HiGHS accepted them."""
         if rows.size == 0:
-            return
+            return True
         n = rows.size
         entries = sp.csc_matrix(np.vstack([np.ones((1, n)), self._coefficients(G, rows, self._col_ids).T]))
-        self._highs.addCols(n, np.zeros(n), np.zeros(n), np.full(n, highspy.kHighsInf), entries.nnz,
-                            entries.indptr[:-1].astype(np.int32), entries.indices.astype(np.int32), entries.data)
+        status = self._highs.addCols(n, np.zeros(n), np.zeros(n), np.full(n, highspy.kHighsInf), entries.nnz,
+                                     entries.indptr[:-1].astype(np.int32), entries.indices.astype(np.int32),
+                                     entries.data)
         self._has_row[rows] = True
         self._row_ids = np.r_[self._row_ids, rows]
+        return status == highspy.HighsStatus.kOk
 
     def _add_cells(self, G, cols):
+        """Add the rows ``v <= (q^T G)_c`` for the columns ``c`` of ``G``; whether HiGHS accepted them."""
         if cols.size == 0:
-            return
+            return True
         n = cols.size
         entries = sp.csr_matrix(np.hstack([np.ones((n, 1)), self._coefficients(G, self._row_ids, cols).T]))
-        self._highs.addRows(n, np.full(n, -highspy.kHighsInf), np.where(self._use_minus[cols], 1.0, -1.0), entries.nnz,
-                            entries.indptr[:-1].astype(np.int32), entries.indices.astype(np.int32), entries.data)
+        status = self._highs.addRows(n, np.full(n, -highspy.kHighsInf), np.where(self._use_minus[cols], 1.0, -1.0),
+                                     entries.nnz, entries.indptr[:-1].astype(np.int32),
+                                     entries.indices.astype(np.int32), entries.data)
         self._has_col[cols] = True
         self._col_ids = np.r_[self._col_ids, cols]
+        return status == highspy.HighsStatus.kOk
 
 
 def _double_oracle(G, lp, batch, max_rounds, gap_tol):

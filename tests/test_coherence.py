@@ -270,6 +270,14 @@ def test_the_warm_path_is_judged_by_its_certificate_and_falls_back(monkeypatch, 
         solve_game(CYCLIC_PLUS_ONE, reduce=False, method=method, fallback=False)
 
 
+def test_a_refused_model_update_fails_the_warm_attempt(monkeypatch):
+    monkeypatch.setattr(coherence_module._WarmHighsLP, "_add_cells", lambda self, G, cols: False)
+    sol = solve_game(CYCLIC_PLUS_ONE, reduce=False)
+    first = sol.attempts[0]
+    assert (first.solver, first.status, first.n_solves) == (WARM, "solver_error (model update refused) (no solution)", 1)
+    assert np.isnan(first.gap) and sol.solver == "CLARABEL" and sol.value == pytest.approx(1 / 3, abs=1e-9)
+
+
 def test_the_default_chain_puts_the_warm_path_first():
     sol = solve_game(CYCLIC_PLUS_ONE, reduce=False)
     assert [a.solver for a in sol.attempts] == [WARM] and sol.solver == WARM and sol.status == "optimal"
