@@ -945,21 +945,26 @@ def _undominated_columns(minus):
 
     With ``minus = (G < 0)`` these are the columns of ``G`` that no other column is
     entrywise ``<=`` to; with ``minus = (G > 0).T``, the rows of ``G`` that no other row is
-    entrywise ``>=`` to. Identical columns keep their first copy. Column ``j <= i``
-    entrywise iff ``G[e, j] = -1`` wherever ``G[e, i] = -1``, i.e. ``j`` lies in the
-    intersection over those rows ``e`` of ``Z_e = {j : G[e, j] = -1}`` (which always holds
-    ``i``); the intersection is computed on bitsets and stops as soon as it holds ``i``
-    alone. The rows are taken in increasing order of ``|Z_e|``, which empties the
-    intersection soonest (the result does not depend on the order).
+    entrywise ``>=`` to. Identical columns keep their first copy. Once they are merged,
+    column ``j <= i`` entrywise (``j != i``) iff ``G[e, j] = -1`` wherever ``G[e, i] = -1``,
+    which needs ``j`` to have strictly more -1 entries than ``i``: ``j`` lies in the
+    intersection, over those rows ``e``, of ``Z_e = {j : G[e, j] = -1}`` restricted to the
+    columns with more -1 entries. The columns are sorted by decreasing count, so those
+    candidates are a prefix; the intersection is computed on bitsets and stops as soon as it
+    is empty. The rows are taken in increasing order of ``|Z_e|``, which empties it soonest
+    (the result does not depend on the order).
     """
-    first, _ = rows_first_appearance(np.packbits(minus, axis=0).T)
+    minus_t = np.ascontiguousarray(minus.T)  # (C, R): each column's pattern, contiguous
+    first, _ = rows_first_appearance(np.packbits(minus_t, axis=1))
+    by_count = first[np.argsort(-minus_t[first].sum(axis=1), kind="stable")]
+    minus_t = minus_t[by_count]
+    counts = minus_t.sum(axis=1)
+    # prefix[p]: the columns (in by_count order) with strictly more -1 entries than column p.
+    prefix = np.searchsorted(-counts, -counts, side="left")
+    order = np.argsort(minus_t.sum(axis=0), kind="stable")
+    dominated = _dominated_kernel(_bitsets(minus_t), minus_t, order, prefix)
     keep = np.zeros(minus.shape[1], dtype=bool)
-    keep[first] = True
-    if first.size < minus.shape[1]:
-        minus = minus[:, first]  # (R, C') once duplicates are merged
-    order = np.argsort(minus.sum(axis=1), kind="stable")
-    dominated = _dominated_kernel(_pack(minus), np.ascontiguousarray(minus.T), order)
-    keep[first[dominated]] = False
+    keep[by_count[~dominated]] = True
     return keep
 
 
@@ -970,38 +975,44 @@ def _submatrix(G, rows, cols):
     return G if cols.size == G.shape[1] else G[:, cols]
 
 
-def _pack(B):
-    """Pack a boolean (R, C) array into (R, ceil(C / 64)) uint64 bitsets along the columns."""
-    R, C = B.shape
-    W = max(1, -(-C // 64))
-    packed = np.packbits(B, axis=1, bitorder="little")
-    padded = np.zeros((R, 8 * W), dtype=np.uint8)
-    padded[:, :packed.shape[1]] = packed
-    return padded.view("<u8").astype(np.uint64).reshape(R, W)
+@nb.njit(cache=True, nogil=True)
+def _bitsets(minus_t):
+    """The bitsets ``Z_e`` (R, ceil(C / 64)) of uint64: bit ``p`` of ``Z_e`` is ``minus_t[p, e]`` (C, R)."""
+    n_cols, R = minus_t.shape
+    zero_sets = np.zeros((R, max(1, (n_cols + 63) // 64)), dtype=np.uint64)
+    for p in range(n_cols):
+        bit = np.uint64(1) << np.uint64(p % 64)
+        for e in range(R):
+            if minus_t[p, e]:
+                zero_sets[e, p // 64] |= bit
+    return zero_sets
 
 
 @nb.njit(cache=True, nogil=True)
-def _dominated_kernel(zero_sets, minus_t, order):
-    """For each column ``i``: whether the intersection of ``Z_e`` over its -1 rows holds more than ``i``.
+def _dominated_kernel(zero_sets, minus_t, order, prefix):
+    """For each column ``p``: whether some column ``j < prefix[p]`` lies in ``Z_e`` for every -1 row ``e`` of ``p``.
 
     ``zero_sets`` (R, W) holds the bitsets ``Z_e``, ``minus_t`` (C, R) the -1 pattern of
-    each column, ``order`` (R,) the order in which the rows are intersected. Only the words
-    still non-zero are intersected, so the cost falls as the intersection empties out.
+    each column, ``order`` (R,) the order in which the rows are intersected, ``prefix``
+    (C,) the candidates of each column. Only the words still non-zero are intersected, so
+    the cost falls as the intersection empties out.
     """
     W = zero_sets.shape[1]
-    n_cols, R = minus_t.shape
+    n_cols = minus_t.shape[0]
     out = np.zeros(n_cols, dtype=np.bool_)
     acc = np.empty(W, dtype=np.uint64)
     active = np.empty(W, dtype=np.int64)
-    for i in range(n_cols):
+    for p in range(n_cols):
         n_active = 0
-        for w in range(W):
-            bits = min(64, n_cols - 64 * w)
+        for w in range((prefix[p] + 63) // 64):
+            bits = min(64, prefix[p] - 64 * w)
             acc[w] = ~np.uint64(0) if bits == 64 else (np.uint64(1) << np.uint64(bits)) - np.uint64(1)
             active[n_active] = w
             n_active += 1
         for e in order:
-            if not minus_t[i, e]:
+            if n_active == 0:
+                break
+            if not minus_t[p, e]:
                 continue
             kept = 0
             for t in range(n_active):
@@ -1011,7 +1022,5 @@ def _dominated_kernel(zero_sets, minus_t, order):
                     active[kept] = w
                     kept += 1
             n_active = kept
-            if n_active == 1 and not (acc[active[0]] & (acc[active[0]] - np.uint64(1))):
-                break
-        out[i] = n_active > 1 or (acc[active[0]] & (acc[active[0]] - np.uint64(1))) != 0
+        out[p] = n_active > 0
     return out
