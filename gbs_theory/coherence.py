@@ -956,12 +956,12 @@ def _undominated_columns(minus):
     """
     minus_t = np.ascontiguousarray(minus.T)  # (C, R): each column's pattern, contiguous
     first, _ = rows_first_appearance(np.packbits(minus_t, axis=1))
-    by_count = first[np.argsort(-minus_t[first].sum(axis=1), kind="stable")]
-    minus_t = minus_t[by_count]
-    counts = minus_t.sum(axis=1)
+    counts = np.count_nonzero(minus_t, axis=1)
+    by_count = first[np.argsort(-counts[first], kind="stable")]
+    minus_t, counts = minus_t[by_count], counts[by_count]
     # prefix[p]: the columns (in by_count order) with strictly more -1 entries than column p.
     prefix = np.searchsorted(-counts, -counts, side="left")
-    order = np.argsort(minus_t.sum(axis=0), kind="stable")
+    order = np.argsort(np.count_nonzero(minus_t, axis=0), kind="stable")
     dominated = _dominated_kernel(_bitsets(minus_t), minus_t, order, prefix)
     keep = np.zeros(minus.shape[1], dtype=bool)
     keep[by_count[~dominated]] = True
@@ -979,13 +979,13 @@ def _submatrix(G, rows, cols):
 def _bitsets(minus_t):
     """The bitsets ``Z_e`` (R, ceil(C / 64)) of uint64: bit ``p`` of ``Z_e`` is ``minus_t[p, e]`` (C, R)."""
     n_cols, R = minus_t.shape
-    zero_sets = np.zeros((R, max(1, (n_cols + 63) // 64)), dtype=np.uint64)
+    words = np.zeros((max(1, (n_cols + 63) // 64), R), dtype=np.uint64)
     for p in range(n_cols):
-        bit = np.uint64(1) << np.uint64(p % 64)
+        shift = np.uint64(p % 64)
+        word = words[p // 64]
         for e in range(R):
-            if minus_t[p, e]:
-                zero_sets[e, p // 64] |= bit
-    return zero_sets
+            word[e] |= np.uint64(minus_t[p, e]) << shift
+    return words.T.copy()
 
 
 @nb.njit(cache=True, nogil=True)
