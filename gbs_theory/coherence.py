@@ -705,7 +705,9 @@ class _LP:
     """Solves restricted games ``min t s.t. G mu <= t, 1^T mu = 1, mu >= 0``, counting solves and solver time.
 
     Subclasses implement ``_run(G) -> (mu, q, status, seconds)`` with ``mu`` or ``q``
-    None when the solver returned no solution.
+    None when the solver returned no solution, or, to keep a model between the rounds of
+    the double oracle, ``_run_restricted(G, rows, cols)`` with the same result for the
+    game ``G[rows][:, cols]``.
     """
 
     def __init__(self, name):
