@@ -39,8 +39,8 @@ def highs_values(hs):
     return np.array(values)
 
 
-def assert_matches_highs(hs):
-    res = coherence(hs)
+def assert_matches_highs(hs, **options):
+    res = coherence(hs, **options)
     reference = highs_values(hs)
     np.testing.assert_allclose(res.per_action, reference, rtol=0, atol=TOL)
     assert abs(res.c_star - reference.max()) <= TOL
@@ -62,8 +62,9 @@ def test_c_star_matches_highs_on_every_domain(name, kwargs, seed):
 def test_puddle_rng2_is_certified_although_clarabel_reports_inaccurate_solutions():
     # Clarabel stalls just short of its tolerances on restricted games of this space and
     # reports optimal_inaccurate; their certificates are far inside gap_tol, so they are
-    # accepted (coherence used to raise SolverError here).
-    res = assert_matches_highs(puddle_world(rng=2).hypotheses)
+    # accepted (coherence used to raise SolverError here). Clarabel first, with the batch
+    # of 50 rows and columns under which it does.
+    res = assert_matches_highs(puddle_world(rng=2).hypotheses, solver="CLARABEL", batch=50)
     assert res.gap <= 1e-7
     assert any(a.n_not_optimal > 0 for g in res.games for a in g.attempts)
     for g in res.games:
