@@ -44,13 +44,13 @@ import numbers
 import os
 import tempfile
 import time
-from dataclasses import dataclass, fields, is_dataclass
+from dataclasses import dataclass, fields, is_dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from ._rng import spawn
-from ._validation import check_indices, check_scalar, fail
+from ._validation import check_array, check_finite, check_indices, check_scalar, fail
 from .belief import TIE_ATOL, Beliefs
 from .expert import NoisyExpert
 from .hypotheses import HypothesisSpace
@@ -61,7 +61,7 @@ from .solve import policy_values, q_values
 from .strategies.base import STOP, QueryStrategy
 from .summary import summarize
 
-__all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics",
+__all__ = ["run_experiment", "ExperimentResult", "TrialRecords", "learner_policies", "policy_metrics", "rescore",
            "map_decision"]
 
 _FORMAT = 3  # of the stored batches; part of the directory key, so older files are never misread
@@ -105,6 +105,9 @@ class TrialRecords:
     value_loss : ndarray of float64
         ``mean_x [V*(x) - V^pi(x)]`` under ``r*``: the loss of the learner's policy averaged
         uniformly over the states (a uniform start distribution).
+    value_loss_l2 : ndarray of float64
+        ``||V* - V^pi||_2`` under ``r*``, the Euclidean norm over the states
+        (:func:`policy_metrics`).
 
     Examples
     --------
@@ -127,6 +130,7 @@ class TrialRecords:
     log_p_true: np.ndarray
     accuracy: np.ndarray
     value_loss: np.ndarray
+    value_loss_l2: np.ndarray
 
     @property
     def n_trials(self):
@@ -134,7 +138,8 @@ class TrialRecords:
 
     def summary(self, confidence=0.95):
         """A :class:`~gbs_theory.summary.Summary`: P[h_t != h*] with Wilson intervals, mean curves, E[C_t]."""
-        return summarize(self.map_correct, self.accuracy, self.value_loss, confidence, log_p_true=self.log_p_true)
+        return summarize(self.map_correct, self.accuracy, self.value_loss, confidence, log_p_true=self.log_p_true,
+                         value_loss_l2=self.value_loss_l2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -187,47 +192,102 @@ def learner_policies(hs):
     return np.argmax(hs.signs > 0, axis=2)[:, hs.cell_of_state]
 
 
-def policy_metrics(problem, hypotheses=None):
-    """Accuracy and value loss under ``r*`` of the policies of some hypotheses (:func:`learner_policies`).
+def policy_metrics(problem, hypotheses=None, *, reward=None):
+    """Accuracy and value losses of the policies of some hypotheses (:func:`learner_policies`).
+
+    With ``d(x) = V*(x) - V^{pi_k}(x) >= 0``, the optimal value minus the value of the
+    hypothesis' policy, both under ``reward`` (``r*`` by default), two sizes of ``d`` are
+    returned: its mean over the states (the loss from a uniform start distribution, the
+    figures' main curve) and its Euclidean norm ``||d||_2``. The paper plots a "value loss"
+    it does not define; ``||d||_2`` is the size that matches the scale of its random-MDP and
+    grid-world axes (``gbs-theory figures`` sets both beside the paper's). They are tied by
+    ``mean(d) <= ||d||_2 / sqrt(X) <= max(d)`` and ``||d||_2 <= sum(d) = X mean(d)``
+    (``d >= 0``).
 
     Parameters
     ----------
     problem : Problem
     hypotheses : array_like of int, shape (J,), optional
         Which hypotheses; all K by default.
+    reward : array_like of float, shape of ``problem.true_reward``, optional
+        The reward the values are taken under: ``r*`` by default; another one scores the
+        policies on another task (e.g. the sparse task whose shaped version is ``r*``). The
+        accuracy is always against ``r*``'s optimal sets.
 
     Returns
     -------
     accuracy : ndarray of int64, shape (J,)
         ``|{x : pi_k(x) in A*(x)}|``.
     value_loss : ndarray of float64, shape (J,)
-        ``mean_x [V*(x) - V^{pi_k}(x)]`` under ``r*``.
+        ``mean_x d(x)``.
+    value_loss_l2 : ndarray of float64, shape (J,)
+        ``sqrt(sum_x d(x)^2)``.
 
     Examples
     --------
     >>> from gbs_theory.domains import chain_world
     >>> p = chain_world(4, true_boundary=2)
-    >>> accuracy, loss = policy_metrics(p)
-    >>> accuracy.tolist(), loss.round(3).tolist()
-    ([3, 4, 3], [9.75, 0.0, 9.75])
+    >>> accuracy, loss, loss_l2 = policy_metrics(p)
+    >>> accuracy.tolist(), loss.round(3).tolist(), loss_l2.round(3).tolist()
+    ([3, 4, 3], [9.75, 0.0, 9.75], [19.5, 0.0, 19.5])
     """
+    owner = "policy_metrics"
     if not isinstance(problem, Problem):
-        fail("problem", "policy_metrics", "be a Problem", f"an object of type {type(problem).__name__}")
+        fail("problem", owner, "be a Problem", f"an object of type {type(problem).__name__}")
     hs, mdp = problem.hypotheses, problem.mdp
     policies = learner_policies(hs)
     if hypotheses is not None:
-        policies = policies[check_indices(hypotheses, "hypotheses", "policy_metrics", hs.n_hypotheses)]
+        policies = policies[check_indices(hypotheses, "hypotheses", owner, hs.n_hypotheses)]
     optimal = problem.true_optimal_sets()
     accuracy = optimal[np.arange(hs.n_states)[None, :], policies].sum(axis=1)
-    r_star = problem.true_reward[None]
-    if r_star.ndim == 2:
-        r_star = np.broadcast_to(r_star[:, :, None], r_star.shape + (mdp.n_actions,))
-    v_star = q_values(mdp, r_star)[0].max(axis=1)
+    if reward is None:
+        reward = problem.true_reward
+    else:
+        reward = check_finite(check_array(reward, "reward", owner, shape=problem.true_reward.shape), "reward", owner)
+    r = reward[None]
+    if r.ndim == 2:
+        r = np.broadcast_to(r[:, :, None], r.shape + (mdp.n_actions,))
+    v_star = q_values(mdp, r)[0].max(axis=1)
     distinct, inverse = np.unique(policies, axis=0, return_inverse=True)
-    values = policy_values(mdp, np.broadcast_to(r_star[:, None], (1, distinct.shape[0]) + r_star.shape[1:]),
-                           distinct)[0]
-    loss = (v_star[None, :] - values).mean(axis=1)[inverse.ravel()]
-    return accuracy.astype(np.int64), loss
+    values = policy_values(mdp, np.broadcast_to(r[:, None], (1, distinct.shape[0]) + r.shape[1:]), distinct)[0]
+    d = v_star[None, :] - values
+    which = inverse.ravel()
+    return accuracy.astype(np.int64), d.mean(axis=1)[which], np.sqrt((d**2).sum(axis=1))[which]
+
+
+def rescore(records, problem, reward):
+    """The records with their value losses taken under ``reward`` instead of ``r*``.
+
+    The learner's policy at every step is its MAP hypothesis' (recorded), so its losses
+    under any reward follow without simulating again; everything else is kept.
+
+    Parameters
+    ----------
+    records : TrialRecords
+        Of a run on ``problem``.
+    problem : Problem
+    reward : array_like of float, shape of ``problem.true_reward``
+
+    Returns
+    -------
+    TrialRecords
+
+    Examples
+    --------
+    >>> from gbs_theory.domains import chain_world
+    >>> from gbs_theory.strategies import GBS
+    >>> p = chain_world(4, true_boundary=2)
+    >>> rec = run_experiment(p, {"gbs": GBS()}, n_trials=2, n_steps=3, progress=False).records["gbs"]
+    >>> doubled = rescore(rec, p, 2 * p.true_reward)
+    >>> bool(np.allclose(doubled.value_loss, 2 * rec.value_loss))
+    True
+    """
+    if not isinstance(records, TrialRecords):
+        fail("records", "rescore", "be TrialRecords", f"an object of type {type(records).__name__}")
+    seen = np.unique(records.map_hypothesis)
+    _, loss, loss_l2 = policy_metrics(problem, seen, reward=reward)
+    where = np.searchsorted(seen, records.map_hypothesis)
+    return replace(records, value_loss=loss[where], value_loss_l2=loss_l2[where])
 
 
 @dataclass(frozen=True, eq=False)
@@ -444,7 +504,9 @@ def _missing_batches(done, n_trials, batch_size):
 def _assemble(batches, n_trials, metrics):
     """The records of trials ``0 .. n_trials - 1`` from the stored batches.
 
-    ``metrics = (hypotheses, accuracy, value_loss)``, sorted by hypothesis, covers every MAP.
+    ``metrics = (hypotheses, accuracy, value_loss, value_loss_l2)``, sorted by hypothesis, covers every
+    MAP. The metrics are not stored with the batches (they follow from the MAP hypotheses),
+    so batches stored before a metric existed get it too.
     """
     out = {}
     for (start, stop), arrays in sorted(batches.items()):
@@ -454,10 +516,10 @@ def _assemble(batches, n_trials, metrics):
             stop_here = min(stop, n_trials)
             if start < stop_here:
                 out[k][start:stop_here] = v[:stop_here - start]
-    hypotheses, accuracy, value_loss = metrics
+    hypotheses, accuracy, value_loss, value_loss_l2 = metrics
     where = np.searchsorted(hypotheses, out["map_hypothesis"])
     return TrialRecords(**{k: out[k] for k in _PER_STEP + _PER_STEP_AND_PRIOR}, accuracy=accuracy[where],
-                        value_loss=value_loss[where])
+                        value_loss=value_loss[where], value_loss_l2=value_loss_l2[where])
 
 
 def _run_task(setup, strategy, start, stop):

@@ -13,6 +13,9 @@ __all__ = ["wilson_interval", "Summary", "summarize", "odds_of_truth"]
 _LOG_P_SLACK = 1e-9
 """How far above 0 a recorded log-probability may be (the rounding of a normalised posterior)."""
 
+_LOSS_SLACK = 1e-9
+"""How far below 0 a value loss given to :func:`summarize` may be (the rounding of ``V* - V^pi``)."""
+
 
 def wilson_interval(successes, n, confidence=0.95):
     """Wilson score interval for a binomial proportion.
@@ -82,7 +85,7 @@ class Summary:
     accuracy : ndarray of shape (S + 1,)
         Mean policy accuracy (number of states where the learner's policy is optimal).
     value_loss : ndarray of shape (S + 1,)
-        Mean value loss.
+        Mean value loss (the trials' ``mean_x [V*(x) - V^pi(x)]``).
     confidence : float
     odds_mean : ndarray of shape (S + 1,) or None
         Empirical ``E[C_t]``, the mean over the trials of Lemma 2's odds
@@ -93,6 +96,12 @@ class Summary:
     odds_stderr : ndarray of shape (S + 1,) or None
         Its standard error, ``std(C_t, ddof=1) / sqrt(n_trials)``; ``inf`` where the mean
         is, NaN with a single trial.
+    value_loss_l2 : ndarray of shape (S + 1,) or None
+        Mean of the trials' ``||V* - V^pi||_2``; None when not given.
+    task_value_loss, task_value_loss_l2 : ndarray of shape (S + 1,) or None
+        The same two means with the values taken under a *task* reward other than ``r*``
+        (the sparse task whose shaped version is ``r*``, say;
+        :func:`gbs_theory.experiment.rescore`); None when not given.
 
     Examples
     --------
@@ -112,6 +121,9 @@ class Summary:
     confidence: float
     odds_mean: np.ndarray = None
     odds_stderr: np.ndarray = None
+    value_loss_l2: np.ndarray = None
+    task_value_loss: np.ndarray = None
+    task_value_loss_l2: np.ndarray = None
 
 
 def odds_of_truth(log_p_true):
@@ -140,7 +152,8 @@ def odds_of_truth(log_p_true):
         return np.maximum(np.expm1(-np.asarray(log_p_true, dtype=np.float64)), 0.0)
 
 
-def summarize(map_correct, accuracy, value_loss, confidence=0.95, *, log_p_true=None):
+def summarize(map_correct, accuracy, value_loss, confidence=0.95, *, log_p_true=None, value_loss_l2=None,
+              task_value_loss=None, task_value_loss_l2=None):
     """Summarise per-trial curves into a :class:`Summary`.
 
     Parameters
@@ -154,6 +167,9 @@ def summarize(map_correct, accuracy, value_loss, confidence=0.95, *, log_p_true=
     log_p_true : array_like of float, shape (n_trials, S + 1), optional
         Each trial's ``log p_t(h*)``: at most 0 (up to ``1e-9`` of rounding), ``-inf``
         allowed, never NaN. Gives ``Summary.odds_mean`` and ``odds_stderr``.
+    value_loss_l2, task_value_loss, task_value_loss_l2 : array_like of float, shape (n_trials, S + 1), optional
+        More value losses of each trial at each step, finite and ``>= 0`` up to rounding
+        (``-1e-9``); their column means give the :class:`Summary` fields of the same names.
 
     Returns
     -------
@@ -172,6 +188,15 @@ def summarize(map_correct, accuracy, value_loss, confidence=0.95, *, log_p_true=
         fail("map_correct", owner, "hold at least one trial (a row)", f"shape {map_correct.shape}")
     accuracy, value_loss = (check_finite(check_array(a, name, owner, shape=map_correct.shape), name, owner)
                             for a, name in ((accuracy, "accuracy"), (value_loss, "value_loss")))
+    losses = {}
+    for name, a in (("value_loss_l2", value_loss_l2), ("task_value_loss", task_value_loss),
+                    ("task_value_loss_l2", task_value_loss_l2)):
+        if a is not None:
+            a = check_finite(check_array(a, name, owner, shape=map_correct.shape), name, owner)
+            if (a < -_LOSS_SLACK).any():
+                where = tuple(int(i) for i in np.argwhere(a < -_LOSS_SLACK)[0])
+                fail(name, owner, f"hold value losses (at least -{_LOSS_SLACK})", f"{a[where].item()!r} at index {where}")
+            losses[name] = a.mean(axis=0)
     n = map_correct.shape[0]
     errors = (~map_correct).sum(axis=0)
     low, high = wilson_interval(errors, n, confidence)
@@ -186,7 +211,7 @@ def summarize(map_correct, accuracy, value_loss, confidence=0.95, *, log_p_true=
         odds_mean, odds_stderr = _mean_and_stderr(odds_of_truth(log_p_true))
     return Summary(n_trials=n, steps=np.arange(map_correct.shape[1]), error_rate=errors / n, error_low=low,
                    error_high=high, accuracy=accuracy.mean(axis=0), value_loss=value_loss.mean(axis=0),
-                   confidence=float(confidence), odds_mean=odds_mean, odds_stderr=odds_stderr)
+                   confidence=float(confidence), odds_mean=odds_mean, odds_stderr=odds_stderr, **losses)
 
 
 def _mean_and_stderr(c):

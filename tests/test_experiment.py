@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from gbs_theory import FiniteMDP, InvalidInputError
 from gbs_theory.belief import TIE_ATOL, Beliefs
 from gbs_theory.domains import chain_world
-from gbs_theory.experiment import learner_policies, map_decision, policy_metrics, run_experiment
+from gbs_theory.experiment import learner_policies, map_decision, policy_metrics, rescore, run_experiment
 from gbs_theory.noise import NoiseModel
 from gbs_theory.problem import make_problem
 from gbs_theory.strategies import EMG, GBS, IQBC, RandomQueries, RewardQueries
@@ -18,14 +18,14 @@ from gbs_theory.summary import summarize, wilson_interval
 
 CHAIN = chain_world(12, true_boundary=5, beta_star=0.2)
 STRATEGIES = [GBS(version=1), GBS(version=3), IQBC(), RandomQueries(), EMG()]
-ACCURACY, LOSS = policy_metrics(CHAIN)
+ACCURACY, LOSS, LOSS_L2 = policy_metrics(CHAIN)
 
 
 def _same(a, b):
     for name in a.records:
         ra, rb = a.records[name], b.records[name]
         for field in ("state", "cell", "reward_query", "action", "map_hypothesis", "map_correct", "log_p_true",
-                      "accuracy", "value_loss"):
+                      "accuracy", "value_loss", "value_loss_l2"):
             np.testing.assert_array_equal(getattr(ra, field), getattr(rb, field), err_msg=f"{name}.{field}")
         np.testing.assert_array_equal(np.isnan(ra.reward_value), np.isnan(rb.reward_value))
 
@@ -49,7 +49,10 @@ def test_records_are_consistent(reference):
         assert (r.map_hypothesis[r.map_correct] == CHAIN.true_hypothesis).all()
         np.testing.assert_array_equal(r.accuracy, ACCURACY[r.map_hypothesis])
         np.testing.assert_allclose(r.value_loss, LOSS[r.map_hypothesis], rtol=1e-12)
+        np.testing.assert_allclose(r.value_loss_l2, LOSS_L2[r.map_hypothesis], rtol=1e-12)
     s = reference.summary("GBS-v1")
+    np.testing.assert_allclose(s.value_loss_l2, reference.records["GBS-v1"].value_loss_l2.mean(axis=0), rtol=1e-12)
+    assert s.task_value_loss is None and s.task_value_loss_l2 is None
     assert s.error_rate[0] == 1 and s.error_rate[-1] < 1
     assert ((s.error_low <= s.error_rate) & (s.error_rate <= s.error_high)).all()
 
@@ -124,7 +127,7 @@ def test_reward_queries_with_merged_rewards():
 
 def test_policy_metrics_on_the_chain():
     p = chain_world(10, true_boundary=4)
-    accuracy, loss = policy_metrics(p)
+    accuracy, loss, _ = policy_metrics(p)
     b = np.arange(1, 10)
     # threshold b's policy disagrees with b* = 4 on the |b - 4| states between the two boundaries
     np.testing.assert_array_equal(accuracy, 10 - np.abs(b - 4))
@@ -133,6 +136,73 @@ def test_policy_metrics_on_the_chain():
     some = np.array([6, 0, 3])
     np.testing.assert_array_equal(policy_metrics(p, some)[0], accuracy[some])
     np.testing.assert_allclose(policy_metrics(p, some)[1], loss[some], rtol=1e-12)
+
+
+def _two_states():
+    """Two states, stay (0) or switch (1), gamma = 1/2; r* pays 1 in state 1, whatever the action.
+
+    The three rewards' greedy policies: h* = (switch, stay); (stay, switch), optimal for the
+    reward paying in state 0; (switch, switch), optimal for the reward paying every switch.
+    """
+    mdp = FiniteMDP.from_next_state(np.array([[0, 1], [1, 0]]), 0.5)
+    rewards = np.array([[[0.0, 0.0], [1.0, 1.0]], [[1.0, 1.0], [0.0, 0.0]], [[0.0, 1.0], [0.0, 1.0]]])
+    return make_problem("two-states", mdp, rewards, prior=np.full(3, 1 / 3), true_reward_index=0,
+                        noise=NoiseModel.aggregated(0.9, n_actions=2), description="test")
+
+
+def test_policy_metrics_by_hand_on_two_states():
+    # V* = (1, 2): switch to state 1, then 1 + 1/2 + 1/4 + ... = 2 there.
+    # (stay, switch): V = (0, 1), d = (1, 1). (switch, switch): V(0) = V(1) / 2, V(1) = 1 + V(0) / 2, so
+    # V = (2/3, 4/3) and d = (1/3, 2/3).
+    p = _two_states()
+    policies = [tuple(pi) for pi in learner_policies(p.hypotheses)]
+    accuracy, loss, loss_l2 = policy_metrics(p)
+    expected = {(1, 0): (2, 0.0, 0.0), (0, 1): (0, 1.0, np.sqrt(2.0)), (1, 1): (1, 0.5, np.sqrt(5.0) / 3)}
+    assert sorted(policies) == sorted(expected)
+    for k, pi in enumerate(policies):
+        assert (accuracy[k], loss[k], loss_l2[k]) == pytest.approx(expected[pi], abs=1e-12), pi
+    # under another reward, the one paying in state 0 (V* = (2, 1)): h*'s policy has V = (1, 0), d = (1, 1)
+    _, loss0, loss0_l2 = policy_metrics(p, [policies.index((1, 0))], reward=[[1.0, 1.0], [0.0, 0.0]])
+    assert (loss0[0], loss0_l2[0]) == pytest.approx((1.0, np.sqrt(2.0)), abs=1e-12)
+
+
+def test_rescore_by_hand_on_two_states():
+    p = _two_states()
+    rec = run_experiment(p, {"gbs": GBS(version=1)}, n_trials=4, n_steps=3, seed=0, progress=False).records["gbs"]
+    same = rescore(rec, p, p.true_reward)
+    np.testing.assert_allclose(same.value_loss, rec.value_loss, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(same.value_loss_l2, rec.value_loss_l2, rtol=1e-12, atol=1e-15)
+    tripled = rescore(rec, p, 3 * p.true_reward)
+    np.testing.assert_allclose(tripled.value_loss, 3 * rec.value_loss, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(tripled.value_loss_l2, 3 * rec.value_loss_l2, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(tripled.map_hypothesis, rec.map_hypothesis)
+    np.testing.assert_array_equal(tripled.accuracy, rec.accuracy)
+
+
+@st.composite
+def _small_problems(draw):
+    X = draw(st.integers(2, 6))
+    A = draw(st.integers(2, min(3, X)))
+    nxt = draw(st.lists(st.lists(st.integers(0, X - 1), min_size=A, max_size=A), min_size=X, max_size=X))
+    mdp = FiniteMDP.from_next_state(np.array(nxt).reshape(X, A), draw(st.sampled_from([0.0, 0.5, 0.9])))
+    K = draw(st.integers(1, 5))
+    values = st.floats(-2.0, 2.0, allow_nan=False).map(lambda v: round(v, 2))
+    rewards = np.array(draw(st.lists(st.lists(values, min_size=X, max_size=X), min_size=K, max_size=K)))
+    return make_problem("random-small", mdp, rewards, true_reward_index=draw(st.integers(0, K - 1)),
+                        noise=NoiseModel.aggregated(0.9, n_actions=A), description="test")
+
+
+@given(_small_problems())
+def test_value_losses_are_nonnegative_zero_for_h_star_and_ordered(problem):
+    accuracy, loss, loss_l2 = policy_metrics(problem)
+    X = problem.mdp.n_states
+    scale = 1e-9 * (1 + np.abs(problem.true_reward).max() / (1 - problem.mdp.gamma))
+    assert (loss >= -scale).all() and (loss_l2 >= 0).all()
+    h = problem.true_hypothesis
+    assert accuracy[h] == X and loss[h] == pytest.approx(0, abs=scale) and loss_l2[h] == pytest.approx(0, abs=X * scale)
+    # mean(d) <= ||d||_2 / sqrt(X) (Cauchy-Schwarz) and ||d||_2 <= sum(d) = X mean(d) (d >= 0)
+    assert (np.sqrt(X) * loss <= loss_l2 + X * scale).all()
+    assert (loss_l2 <= X * loss + X * scale).all()
 
 
 def test_wilson_interval_by_hand():
@@ -199,6 +269,19 @@ BAD = [
      r"'hypotheses' parameter of policy_metrics must lie in range\(0, 11\); got 99 at index 1"),
     ("metrics-not-a-problem", lambda: policy_metrics(CHAIN.hypotheses), r"'problem' parameter of policy_metrics"),
     ("policies-not-a-space", lambda: learner_policies(CHAIN), r"'hs' parameter of learner_policies"),
+    ("metrics-reward-shape", lambda: policy_metrics(CHAIN, reward=np.zeros(3)),
+     r"^The 'reward' parameter of policy_metrics must have shape \(12, 2\); got shape \(3,\) instead.$"),
+    ("metrics-reward-nan", lambda: policy_metrics(CHAIN, reward=np.full((12, 2), np.nan)),
+     r"'reward' parameter of policy_metrics must contain only finite values"),
+    ("rescore-not-records", lambda: rescore(CHAIN, CHAIN, CHAIN.true_reward), r"'records' parameter of rescore must be "
+     r"TrialRecords; got an object of type Problem instead."),
+    ("summarize-l2-shape", lambda: summarize([[True]], [[1.0]], [[0.0]], value_loss_l2=[[0.0, 0.0]]),
+     r"^The 'value_loss_l2' parameter of summarize must have shape \(1, 1\); got shape \(1, 2\) instead.$"),
+    ("summarize-l2-negative", lambda: summarize([[True]], [[1.0]], [[0.0]], value_loss_l2=[[-0.5]]),
+     r"^The 'value_loss_l2' parameter of summarize must hold value losses \(at least -1e-09\); got -0.5 at index "
+     r"\(0, 0\) instead.$"),
+    ("summarize-task-inf", lambda: summarize([[True]], [[1.0]], [[0.0]], task_value_loss=[[np.inf]]),
+     r"'task_value_loss' parameter of summarize must contain only finite values"),
     ("negative-tie-atol", lambda: run_experiment(CHAIN, GBS(), tie_atol=-1e-9),
      r"^The 'tie_atol' parameter of run_experiment must satisfy 0.0 <= tie_atol; got -1e-09 instead.$"),
     ("nan-tie-atol", lambda: run_experiment(CHAIN, GBS(), tie_atol=float("nan")),

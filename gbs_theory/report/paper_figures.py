@@ -35,7 +35,7 @@ import numpy as np
 from .. import strategies
 from .._validation import check_scalar, fail
 from ..domains import get_domain
-from ..experiment import run_experiment
+from ..experiment import rescore, run_experiment
 from ..summary import summarize
 from .cache import Cache
 from .document import Paragraph, Section, Table, fmt
@@ -73,6 +73,10 @@ class Setting:
     n_steps : int
     reward_feedback : bool
         Whether some learner asks for rewards (``sigma = REWARD_SIGMA``).
+    task_params : dict or None
+        When r* is a shaped version of a task's reward (Fig. 11(b)): the domain parameters
+        of the task's own problems, whose r* the learners' policies are also scored under
+        (:func:`gbs_theory.experiment.rescore`).
     """
 
     key: str
@@ -82,17 +86,28 @@ class Setting:
     learners: tuple
     n_steps: int
     reward_feedback: bool = False
+    task_params: dict = None
 
 
 @dataclasses.dataclass(frozen=True)
 class Panel:
-    """A sub-figure: ``metric`` ("accuracy" or "value_loss") of every learner of one setting."""
+    """A sub-figure: ``metric`` ("accuracy" or "value_loss") of every learner of one setting.
+
+    ``axis`` is the range of the paper's y axis (its tick labels, the only numbers its text
+    gives); ``gap`` is why a value-loss panel of ours is off the paper's scale, the fixed part
+    of the sentence the page completes with the run's numbers (:func:`_gap_sentence`).
+    """
 
     label: str
     setting: str
     metric: str
     title: str
-    paper: str
+    axis: tuple
+    gap: str = ""
+
+    @property
+    def paper(self):
+        return f"axis {self.axis[0]:,g} .. {self.axis[1]:,g}"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -120,9 +135,17 @@ def _random(n_states, n_actions, learners, n_steps, n_problems=10):
                    n_problems, learners, n_steps)
 
 
-def _pair(setting, letter_acc, letter_vl, name, paper_acc, paper_vl):
+def _pair(setting, letter_acc, letter_vl, name, paper_acc, paper_vl, gap):
     return (Panel(letter_acc, setting.key, "accuracy", f"Policy accuracy ({name})", paper_acc),
-            Panel(letter_vl, setting.key, "value_loss", f"Value loss ({name})", paper_vl))
+            Panel(letter_vl, setting.key, "value_loss", f"Value loss ({name})", paper_vl, gap))
+
+
+_RANDOM_GAP = ("our random MDPs are our reading of \"no particular structure\" (flat Dirichlet transitions, r* "
+               "uniform in [-1, 1] on half the states), so only the order of magnitude can agree, and it is the "
+               "norm's")
+_LARGE_GAP = ("the paper's prior MAP is already close to h* (its accuracy axis starts high), ours is not, so the "
+              "curves differ by the reward sample and prior (ours: gbs_theory.domains._rewards) as much as by the "
+              "metric")
 
 
 _F1 = _random(10, 5, _SMALL, 50)
@@ -132,20 +155,21 @@ _F8 = {name: Setting(name, name, {}, None, _LARGE, 100) for name in ("puddle", "
 _F10 = Setting("grid-random-feedback", "grid", {}, None, ("random actions", "random rewards",
                                                           "random actions and rewards"), 100, True)
 _F11 = {shaped: Setting(f"grid-{'dense' if shaped else 'sparse'}", "grid", {"shaped": shaped}, 10,
-                        ("active reward sampling", "GBS-IRL", "random reward sampling"), 100, True)
-        for shaped in (False, True)}
+                        ("active reward sampling", "GBS-IRL", "random reward sampling"), 100, True,
+                        {"shaped": False} if shaped else None)
+         for shaped in (False, True)}
 _F3 = tuple(Setting(f"timing-{x}x{a}", "random", {"n_states": x, "n_actions": a}, None, _SMALL, FIG3_STEPS)
             for x, a in ((10, 5), (10, 10), (50, 5), (50, 10), (100, 5), (100, 10)))
 
 PAPER_FIGURES = (
     PaperFigure("1", "Random MDPs, |X| = 10, |A| = 5",
                 "10 random MDPs, 200 trials each, 50 queries; GBS-IRL, IQBC and EMG; policy accuracy (a) and value "
-                "loss (b).", (_F1,), _pair(_F1, "a", "b", "10 x 5", "axis 5 .. 10", "axis 0 .. 12"),
+                "loss (b).", (_F1,), _pair(_F1, "a", "b", "10 x 5", (5, 10), (0, 12), _RANDOM_GAP),
                 ("GBS-IRL slightly outperforms the other two; the differences from IQBC are smaller than from "
                  "EMG.",)),
     PaperFigure("2", "Random MDPs, |X| = 10, |A| = 10",
                 "10 random MDPs, 200 trials each, 100 queries; GBS-IRL, IQBC and EMG.", (_F2,),
-                _pair(_F2, "a", "b", "10 x 10", "axis 2 .. 8", "axis 0 .. 16")),
+                _pair(_F2, "a", "b", "10 x 10", (2, 8), (0, 16), _RANDOM_GAP)),
     PaperFigure("3", "Computation time against problem dimension",
                 "Average total computation time of GBS-IRL, IQBC and EMG for problems of different dimensions "
                 f"|X| x |A| (ours: one random MDP per size, {FIG3_TRIALS} trials of {FIG3_STEPS} queries).", _F3, (),
@@ -153,29 +177,36 @@ PAPER_FIGURES = (
                  "growing with |X| x |A|.",), timing=True),
     PaperFigure("4", "Medium random MDPs, |X| in {50, 100}, |A| in {5, 10}",
                 "10 random MDPs per size, 200 trials each, 100 queries; GBS-IRL and IQBC.", tuple(_F4.values()),
-                (*_pair(_F4[50, 5], "a", "d", "50 x 5", "axis 15 .. 50", "axis -2 .. 14"),
-                 *_pair(_F4[100, 5], "b", "e", "100 x 5", "axis 50 .. 100", "axis -2 .. 10"),
-                 *_pair(_F4[50, 10], "c", "f", "50 x 10", "axis 20 .. 50", "axis -2 .. 10"),
-                 *_pair(_F4[100, 10], "g", "h", "100 x 10", "axis 30 .. 100", "axis -2 .. 10")),
+                (*_pair(_F4[50, 5], "a", "d", "50 x 5", (15, 50), (-2, 14), _RANDOM_GAP),
+                 *_pair(_F4[100, 5], "b", "e", "100 x 5", (50, 100), (-2, 10), _RANDOM_GAP),
+                 *_pair(_F4[50, 10], "c", "f", "50 x 10", (20, 50), (-2, 10), _RANDOM_GAP),
+                 *_pair(_F4[100, 10], "g", "h", "100 x 10", (30, 100), (-2, 10), _RANDOM_GAP)),
                 ("IQBC deteriorates more with the number of actions than GBS-IRL.",)),
     PaperFigure("8", "Puddle world, trap world, driver",
                 "200 trials, 100 queries; GBS-IRL and IQBC.", tuple(_F8.values()),
-                (*_pair(_F8["puddle"], "a", "d", "puddle world", "axis 330 .. 400", "axis 0 .. 2"),
-                 *_pair(_F8["trap"], "b", "e", "trap world", "axis 650 .. 900", "axis -0.2 .. 0.8"),
-                 *_pair(_F8["driver"], "c", "f", "driver", "axis 2,000 .. 18,000", "axis 0 .. 30")),
+                (*_pair(_F8["puddle"], "a", "d", "puddle world", (330, 400), (0, 2), _LARGE_GAP),
+                 *_pair(_F8["trap"], "b", "e", "trap world", (650, 900), (-0.2, 0.8), _LARGE_GAP),
+                 *_pair(_F8["driver"], "c", "f", "driver", (2000, 18000), (0, 30), _LARGE_GAP)),
                 ("The driver domain needs about 10 queries for GBS-IRL to single out h*, the trap world about 20.",)),
     PaperFigure("10", "Grid world: reward and action feedback, random sampling",
                 "19 x 10 grid world, 100 steps, each adding one random state-action or state-reward sample; value "
                 f"loss (ours: reward noise sigma = {REWARD_SIGMA}).", (_F10,),
-                (Panel("", _F10.key, "value_loss", "Value loss with random feedback", "axis 0 .. 180"),),
+                (Panel("", _F10.key, "value_loss", "Value loss with random feedback", (0, 180),
+                       "averaged over the states no policy can lose more than the mean of V* (r* >= 0), far "
+                       "below the paper's axis, while the norm's scale is the paper's"),),
                 ("All three kinds of demonstration slowly improve the learner; action samples are generally more "
                  "informative.",)),
     PaperFigure("11", "Grid world: active reward queries, sparse against dense (shaped) reward",
                 "19 x 10 grid world, 100 queries: active reward sampling, GBS-IRL (action queries) and random "
                 f"reward sampling; (a) sparse r*, (b) shaped r* (ours: sigma = {REWARD_SIGMA}, trials of several "
                 "grids pooled, each with its own reward sample).", tuple(_F11.values()),
-                (Panel("a", _F11[False].key, "value_loss", "Value loss, sparse reward", "axis 2 .. 10"),
-                 Panel("b", _F11[True].key, "value_loss", "Value loss, shaped reward", "axis 0 .. 6")),
+                (Panel("a", _F11[False].key, "value_loss", "Value loss, sparse reward", (2, 10),
+                       "this is Figure 10's sparse grid, whose axis in the paper is 18 times higher, so the mean's "
+                       "scale fits here and the norm's there: the paper's two figures cannot both plot one size"),
+                 Panel("b", _F11[True].key, "value_loss", "Value loss, shaped reward", (0, 6),
+                       "under the shaped r* a loss is counted in the shaped reward's units (distances to the goal, "
+                       "discounted), under the task's sparse r* in Figure 11(a)'s, and the paper does not say which "
+                       "it scored")),
                 ("With the shaped reward convergence is extremely fast even with random sampling; with the sparse "
                  "one all methods do poorly, the active one slightly better.",)),
 )
@@ -228,11 +259,32 @@ def _run_setting(setting, n_trials, n_steps, seed, n_problems, cache, progress):
                                 sigma=REWARD_SIGMA if setting.reward_feedback else None, progress=progress)
         for name in learners:
             records[name].append(result.records[name])
-    pooled = {name: summarize(np.concatenate([r.map_correct for r in rs]), np.concatenate([r.accuracy for r in rs]),
-                              np.concatenate([r.value_loss for r in rs])) for name, rs in records.items()}
+    pooled = _pooled(setting, records, lambda s, i: _problem(cache, s, i, seed))
     seconds = {name: float(np.mean(np.concatenate([r.time.sum(axis=1) for r in rs]))) for name, rs in records.items()}
     return {"summaries": pooled, "seconds_per_trial": seconds, "n_problems": count, "n_trials": n_trials,
             "n_steps": steps}
+
+
+def _pooled(setting, records, problem_of):
+    """The :class:`~gbs_theory.summary.Summary` of each learner, the trials of every instance together.
+
+    ``records[name][i]`` are the records on instance ``i``, ``problem_of(setting, i)`` its
+    problem. With ``setting.task_params`` the policies are also scored under the r* of the
+    task's instance ``i`` (the sparse grid of the same reward sample, for Fig. 11(b)).
+    """
+    def joined(rs, field):
+        return np.concatenate([getattr(r, field) for r in rs])
+
+    task = {name: {} for name in records}
+    if setting.task_params is not None:
+        other = dataclasses.replace(setting, params={**setting.params, **setting.task_params})
+        for name, rs in records.items():
+            scored = [rescore(r, problem_of(setting, i), problem_of(other, i).true_reward) for i, r in enumerate(rs)]
+            task[name] = {"task_value_loss": joined(scored, "value_loss"),
+                          "task_value_loss_l2": joined(scored, "value_loss_l2")}
+    return {name: summarize(joined(rs, "map_correct"), joined(rs, "accuracy"), joined(rs, "value_loss"),
+                            value_loss_l2=joined(rs, "value_loss_l2"), **task[name])
+            for name, rs in records.items()}
 
 
 SINGLED_OUT = 0.05
@@ -249,42 +301,90 @@ def _curve_numbers(summary, metric):
     return f"{fmt(y[0], 4)} -> {fmt(y[-1], 4)} (range {fmt(y.min(), 4)} .. {fmt(y.max(), 4)})"
 
 
+_LOSSES = (("value_loss", "", "mean over the states of V* - V^pi under r*"),
+           ("value_loss_l2", "-l2", "||V* - V^pi||_2 under r*"),
+           ("task_value_loss", "-task", "mean over the states of V* - V^pi under the task's sparse r*"),
+           ("task_value_loss_l2", "-task-l2", "||V* - V^pi||_2 under the task's sparse r*"))
+"""The value losses drawn for a value-loss panel: Summary field, file suffix, what it is (only those recorded)."""
+
+
+def _losses(summaries):
+    first = next(iter(summaries.values()))
+    return [entry for entry in _LOSSES if getattr(first, entry[0]) is not None]
+
+
+def _peak(summaries, field):
+    return max(float(np.max(getattr(sm, field))) for sm in summaries.values())
+
+
+_GAP = "Gap to the paper, "
+
+
+def _gap_sentence(panel, summaries, accuracy_panel):
+    """One sentence: how far our value losses are from the paper's axis, with the run's numbers, and why.
+
+    The peaks over steps and learners of every recorded loss, their ratios to the top of
+    the paper's axis, the mean accuracy of the MAP at ``t = 0`` beside the bottom of the
+    paper's accuracy axis (when the paper has an accuracy panel), then ``panel.gap``.
+    """
+    top = panel.axis[1]
+    sizes = {"value_loss": "averaged over the states", "value_loss_l2": "as ||V* - V^pi||_2",
+             "task_value_loss": "averaged over the states under the task's sparse r*",
+             "task_value_loss_l2": "as ||V* - V^pi||_2 under the task's sparse r*"}
+    peaks = [f"{fmt(_peak(summaries, field), 3)} {sizes[field]} (ratio {fmt(_peak(summaries, field) / top, 2)})"
+             for field, _, _ in _losses(summaries)]
+    told = ", ".join(peaks[:-1]) + (" and at " if len(peaks) > 1 else "") + peaks[-1]
+    start = ""
+    if accuracy_panel is not None:
+        acc0 = max(float(sm.accuracy[0]) for sm in summaries.values())
+        start = (f"; at t = 0 our MAP's policy is optimal in {fmt(acc0, 4)} states, where the paper's accuracy axis "
+                 f"starts at {accuracy_panel.axis[0]:,g}")
+    return f"ours peaks at {told}, where the paper's axis ends at {top:,g}{start}; why: {panel.gap}."
+
+
 def _figure_section(spec, runs, out, figures):
     """The page section of one paper figure: protocol, panels, and the paper's numbers beside ours."""
     blocks = [Paragraph(f"Protocol: {spec.protocol}")]
-    rows = []
+    rows, gaps = [], []
     if spec.timing:
-        learners = spec.settings[0].learners
-        dims = np.array([s.params["n_states"] * s.params["n_actions"] for s in spec.settings])
-        table = {"dimension": dims, **{name: np.array([runs[s.key]["seconds_per_trial"][name] for s in spec.settings])
-                                       for name in learners}}
-        fig = times_figure(table, "dimension", list(learners), xlabel="dimension (n. states x n. actions)",
-                           ylabel="total computation time per trial (s)", title="Figure 3: computation time")
-        name = "fig3"
-        figures[name] = fig
-        blocks.append(write_figure(fig, out, name, "Figure 3 (ours): mean total time of one trial's queries and "
-                                   "updates, batched as our runs are.", table))
+        blocks += _timing_blocks(spec, runs, out, figures)
         rows += [(f"{s.params['n_states']} x {s.params['n_actions']}", "(curve only)",
-                  ", ".join(f"{n} {runs[s.key]['seconds_per_trial'][n]:.3g} s" for n in learners))
+                  ", ".join(f"{n} {runs[s.key]['seconds_per_trial'][n]:.3g} s" for n in s.learners), "")
                  for s in spec.settings]
     for panel in spec.panels:
         run = runs[panel.setting]
         summaries = run["summaries"]
-        table = {"t": next(iter(summaries.values())).steps,
-                 **{label: getattr(sm, panel.metric) for label, sm in summaries.items()}}
-        name = f"fig{spec.number}{panel.label}"
-        fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric], styles=_STYLES,
-                            title=f"Figure {spec.number}{f'({panel.label})' if panel.label else ''}: {panel.title}")
-        figures[name] = fig
-        blocks.append(write_figure(
-            fig, out, name, f"Figure {spec.number}{f'({panel.label})' if panel.label else ''} (ours): "
-                            f"{panel.title}, mean of {run['n_trials']} trials x {run['n_problems']} instance(s).",
-            table))
-        rows += [(f"({panel.label}) {panel.title}" if panel.label else panel.title, panel.paper,
-                  "; ".join(f"{label}: {_curve_numbers(sm, panel.metric)}" for label, sm in summaries.items()))]
-    blocks.append(Table(("panel", "paper (text)", "ours"), rows,
+        fields = _losses(summaries) if panel.metric == "value_loss" else [(panel.metric, "", "")]
+        heading = f"Figure {spec.number}{f'({panel.label})' if panel.label else ''}"
+        for field, suffix, what in fields:
+            table = {"t": next(iter(summaries.values())).steps,
+                     **{label: getattr(sm, field) for label, sm in summaries.items()}}
+            name = f"fig{spec.number}{panel.label}{suffix}"
+            fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric] + (f": {what}" if what else ""),
+                                styles=_STYLES, title=f"{heading}: {panel.title}")
+            figures[name] = fig
+            blocks.append(write_figure(
+                fig, out, name, f"{heading} (ours): {panel.title}{f', {what}' if what else ''}, mean of "
+                                f"{run['n_trials']} trials x {run['n_problems']} instance(s).", table))
+        label = f"({panel.label}) {panel.title}" if panel.label else panel.title
+        numbers = {field: "; ".join(f"{name}: {_curve_numbers(sm, field)}" for name, sm in summaries.items())
+                   for field, _, _ in fields}
+        if panel.metric == "value_loss":
+            rows.append((label, panel.paper, numbers["value_loss"], numbers["value_loss_l2"]))
+            if "task_value_loss" in numbers:
+                rows.append((f"{label}, under the task's sparse r*", panel.paper, numbers["task_value_loss"],
+                             numbers["task_value_loss_l2"]))
+            paired = next((p for p in spec.panels if p.setting == panel.setting and p.metric == "accuracy"), None)
+            gaps.append(Paragraph(f"{_GAP}{label}: {_gap_sentence(panel, summaries, paired)}"))
+        else:
+            rows.append((label, panel.paper, numbers[panel.metric], ""))
+    blocks.append(Table(("panel", "paper (text)", "ours", "ours, ||V* - V^pi||_2"), rows,
                         caption="The paper's text gives only axis ranges and a few sentences, set here beside our "
-                                "curves' first and last values and ranges."))
+                                "curves' first and last values and ranges. It never defines its value loss: ours is "
+                                "the mean over the states of V* - V^pi (a uniform start distribution, comparable "
+                                "across sizes); the norm ||V* - V^pi||_2 is the size whose scale matches the "
+                                "paper's random-MDP and grid axes, so both are given."))
+    blocks += gaps
     singled = [(key, label, _first_step_below(sm, SINGLED_OUT))
                for key in dict.fromkeys(p.setting for p in spec.panels)
                for label, sm in runs[key]["summaries"].items()]
@@ -293,6 +393,19 @@ def _figure_section(spec, runs, out, figures):
                             [(k, label, "not within the run" if t is None else t) for k, label, t in singled]))
     blocks += [Paragraph(f"The paper says: {note}") for note in spec.paper_notes]
     return Section(f"figure{spec.number}", f"Figure {spec.number}: {spec.title}", tuple(blocks))
+
+
+def _timing_blocks(spec, runs, out, figures):
+    """Figure 3: the mean total time per trial of every learner against the problem's dimension."""
+    learners = spec.settings[0].learners
+    dims = np.array([s.params["n_states"] * s.params["n_actions"] for s in spec.settings])
+    table = {"dimension": dims, **{name: np.array([runs[s.key]["seconds_per_trial"][name] for s in spec.settings])
+                                   for name in learners}}
+    fig = times_figure(table, "dimension", list(learners), xlabel="dimension (n. states x n. actions)",
+                       ylabel="total computation time per trial (s)", title="Figure 3: computation time")
+    figures["fig3"] = fig
+    return [write_figure(fig, out, "fig3", "Figure 3 (ours): mean total time of one trial's queries and updates, "
+                         "batched as our runs are.", table)]
 
 
 def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, seed=0, use_cache=True, only=None,
@@ -368,7 +481,7 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
 
 
 def _summary_text(doc):
-    """The figures' comparison tables as plain text (what the command prints)."""
+    """The figures' comparison tables and gap sentences as plain text (what the command prints)."""
     lines = []
     for section in doc:
         if section.key == "metadata":
@@ -377,4 +490,6 @@ def _summary_text(doc):
         for block in section.blocks:
             if isinstance(block, Table):
                 lines += ["  " + " | ".join(row) for row in block.rows]
+            elif isinstance(block, Paragraph) and block.text.startswith(_GAP):
+                lines.append("  " + block.text)
     return "\n".join(lines)
