@@ -22,7 +22,7 @@ from gbs_theory.report import cache as cache_module
 from gbs_theory.report.cache import Cache, cache_key, code_hash, source_hash
 from gbs_theory.report.document import Figure, Paragraph, Section, Table, fmt
 from gbs_theory.report.domain_report import problem_fingerprint
-from gbs_theory.report.figures import curves_figure, read_table, write_figure, write_table
+from gbs_theory.report.figures import curves_figure, read_table, times_figure, write_figure, write_table
 from gbs_theory.report.render import to_html, to_markdown
 
 SECTIONS = ("problem", "structure", "conditions", "bounds", "verdicts", "error", "learning", "rates", "metadata")
@@ -469,13 +469,70 @@ def test_figure1_pools_the_trials_of_every_mdp(paper):
     np.testing.assert_allclose(read_table(paper.out / "data" / "fig1b.csv")["GBS-IRL"], expected.value_loss)
 
 
+def test_value_loss_panels_state_their_gap_to_the_papers_axis_with_the_runs_numbers(paper):
+    md = paper.markdown.read_text()
+    panels = {"fig1b": ("(b) Value loss (10 x 5)", 12), "fig10": ("Value loss with random feedback", 180),
+              "fig11a": ("(a) Value loss, sparse reward", 10), "fig11b": ("(b) Value loss, shaped reward", 6)}
+    for name, (label, top) in panels.items():
+        (sentence,) = [line for line in md.splitlines() if line.startswith(f"Gap to the paper, {label}: ")]
+        suffixes = ["", "-l2"] + (["-task", "-task-l2"] if name == "fig11b" else [])
+        for suffix in suffixes:
+            table = read_table(paper.out / "data" / f"{name}{suffix}.csv")
+            peak = max(table[c].max() for c in table if c != "t")
+            assert f"{fmt(peak, 3)} " in sentence and f"(ratio {fmt(peak / top, 2)})" in sentence, (name, suffix)
+        assert f"where the paper's axis ends at {top}" in sentence and "; why: " in sentence
+        assert sentence in paper.summary
+    first = read_table(paper.out / "data" / "fig1a.csv")
+    assert f"optimal in {fmt(max(first[c][0] for c in first if c != 't'), 4)} states, where the paper's accuracy " \
+           "axis starts at 5" in md
+
+
+def test_value_loss_panels_show_the_mean_and_the_norm_in_figures_and_table(paper):
+    md = paper.markdown.read_text()
+    assert "| panel | paper (text) | ours | ours, \\|\\|V* - V^pi\\|\\|_2 |" in md
+    assert {"fig1b-l2", "fig10-l2", "fig11a-l2", "fig11b-l2", "fig11b-task", "fig11b-task-l2"} <= set(paper.figures)
+    assert "fig1a-l2" not in paper.figures
+    for name in ("fig1b", "fig10", "fig11a", "fig11b", "fig11b-task"):
+        mean, norm = (read_table(paper.out / "data" / f"{name}{s}.csv") for s in ("", "-l2"))
+        n = 10 if name == "fig1b" else 190  # states: the 10 x 5 random MDPs, the 19 x 10 grid
+        for c in set(mean) - {"t"}:  # mean(d) <= ||d||_2 / sqrt(X) <= max(d) <= sum(d) per trial, so for the means
+            assert (np.sqrt(n) * mean[c] <= norm[c] + 1e-9).all() and (norm[c] <= n * mean[c] + 1e-9).all()
+    assert "(b) Value loss, shaped reward, under the task's sparse r* | axis 0 .. 6 |" in md
+
+
+def test_times_figure_draws_one_distinct_line_per_method_on_log_axes():
+    table = {"dimension": np.array([100, 50, 1000]), "A": np.array([1.0, 0.5, 2.0]), "B": np.array([1.0, 0.5, 2.0]),
+             "C": np.array([10.0, 5.0, 300.0])}
+    fig = times_figure(table, "dimension", ["A", "B", "C"], xlabel="d", ylabel="s")
+    (ax,) = fig.axes
+    assert ax.get_xscale() == ax.get_yscale() == "log"
+    looks = {(ln.get_linestyle(), ln.get_marker(), ln.get_fillstyle()) for ln in ax.lines}
+    assert len(looks) == 3, "two methods drawn alike would hide one another"
+    for ln in ax.lines:
+        np.testing.assert_array_equal(ln.get_xdata(), [50, 100, 1000])
+    np.testing.assert_array_equal(ax.lines[2].get_ydata(), [5.0, 10.0, 300.0])
+    with pytest.raises(ValueError, match="one point per dimension"):
+        times_figure({"dimension": np.array([500, 500]), "A": np.ones(2)}, "dimension", ["A"], xlabel="d",
+                     ylabel="s")
+
+
 @pytest.mark.slow
 def test_figure3_times_every_learner_on_every_size(tmp_path):
     result = build_figures(tmp_path / "out", n_trials=1, n_steps=1, only=["3"], cache_dir=tmp_path / "cache",
                            progress=False)
     table = read_table(result.out / "data" / "fig3.csv")
-    np.testing.assert_array_equal(table["dimension"], [50, 100, 250, 500, 500, 1000])
+    np.testing.assert_array_equal(table["dimension"], [50, 100, 250, 500, 1000])
     assert all((table[name] > 0).all() for name in ("GBS-IRL", "IQBC", "EMG"))
+    md = result.markdown.read_text()
+    loads = re.search(r"ran alone, one after the other in a fresh process \((\d+) CPUs\), before any other run: load "
+                      r"average \(1 / 5 / 15 min\) before ([\d.]+) / [\d.]+ / [\d.]+, after ([\d.]+) / ", md)
+    assert loads and int(loads[1]) == os.cpu_count()
+    assert [s["stage"] for s in json.loads((result.out / "metadata.json").read_text())["stages"]] == [
+        "runs timing (alone, fresh process)"]
+    again = build_figures(tmp_path / "again", n_trials=1, n_steps=1, only=["3"], cache_dir=tmp_path / "cache",
+                          progress=False)
+    np.testing.assert_array_equal(read_table(again.out / "data" / "fig3.csv")["EMG"], table["EMG"])
+    assert loads[0] in again.markdown.read_text() and "read back from the cache" in again.markdown.read_text()
 
 
 @pytest.mark.parametrize("kwargs, message", [

@@ -9,6 +9,7 @@ hold the plotted numbers. Figures use :class:`matplotlib.figure.Figure` directly
 
 import csv
 import io
+import itertools
 import json
 from pathlib import Path
 
@@ -19,7 +20,7 @@ from matplotlib.lines import Line2D
 from .document import Figure
 
 __all__ = ["write_figure", "write_table", "read_table", "curves_figure", "error_bound_figure",
-           "neighbor_graph_figure", "times_figure", "odds_figure"]
+           "neighbor_graph_figure", "times_figure", "odds_figure", "TIME_STYLES"]
 
 _DPI = 110
 
@@ -236,12 +237,28 @@ def neighbor_graph_figure(drawing, *, title=""):
     return fig
 
 
+TIME_STYLES = (("-", "o", "full"), (":", "s", "none"), ("--", "^", "full"))
+"""Line style, marker and marker fill of the methods of :func:`times_figure`, in order: close lines stay visible."""
+
+
 def times_figure(table, x, series, *, xlabel, ylabel, title=""):
-    """Computation time against problem dimension, log x axis, one marker line per method (Fig. 3)."""
+    """Computation time against problem dimension, log-log axes, one line per method (Fig. 3).
+
+    Each method has its own line style and marker (:data:`TIME_STYLES`; the second one's
+    markers hollow and larger), so methods whose times coincide stay visible; the log y
+    axis keeps times orders of magnitude apart on one figure. One point per dimension: the
+    x values must be distinct.
+    """
+    xs = np.asarray(table[x])
+    if np.unique(xs).size != xs.size:
+        raise ValueError(f"times_figure draws one point per {x}; got repeated values {xs.tolist()}")
+    order = np.argsort(xs)
     fig, (ax,) = _axes()
-    for s in series:
-        ax.plot(table[x], table[s], "o-", label=s)
+    for s, (style, marker, fill) in zip(series, itertools.cycle(TIME_STYLES)):
+        ax.plot(xs[order], np.asarray(table[s])[order], style, marker=marker, fillstyle=fill,
+                ms=9 if fill == "none" else 6, mew=1.5, lw=1.6, label=s)
     ax.set_xscale("log")
+    ax.set_yscale("log", nonpositive="clip")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title)

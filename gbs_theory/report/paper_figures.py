@@ -22,11 +22,18 @@ Choices the paper leaves open, fixed here and stated on the page:
   (:mod:`gbs_theory.strategies.reward_queries`);
 * Figure 3 times 10 trials of 50 queries on one MDP of each size (it shows computation
   time, which needs no more), the total of a trial's step times, batched as our runs are.
+  The timing runs are made alone: in a fresh process, one after the other, before any other
+  run of the command, the load average printed before and after them
+  (:func:`_run_timing`); their result is cached whole, with the load of the run that made it.
 """
 
 import dataclasses
 import json
 import numbers
+import os
+import pickle
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -159,7 +166,8 @@ _F11 = {shaped: Setting(f"grid-{'dense' if shaped else 'sparse'}", "grid", {"sha
                         {"shaped": False} if shaped else None)
          for shaped in (False, True)}
 _F3 = tuple(Setting(f"timing-{x}x{a}", "random", {"n_states": x, "n_actions": a}, None, _SMALL, FIG3_STEPS)
-            for x, a in ((10, 5), (10, 10), (50, 5), (50, 10), (100, 5), (100, 10)))
+            for x, a in ((10, 5), (10, 10), (50, 5), (50, 10), (100, 10)))
+"""Figure 3's sizes, one per dimension |X| x |A| (50 .. 1000), so each method is one line over the dimension."""
 
 PAPER_FIGURES = (
     PaperFigure("1", "Random MDPs, |X| = 10, |A| = 5",
@@ -396,7 +404,7 @@ def _figure_section(spec, runs, out, figures):
 
 
 def _timing_blocks(spec, runs, out, figures):
-    """Figure 3: the mean total time per trial of every learner against the problem's dimension."""
+    """Figure 3: the mean total time per trial of every learner against the problem's dimension, and the load."""
     learners = spec.settings[0].learners
     dims = np.array([s.params["n_states"] * s.params["n_actions"] for s in spec.settings])
     table = {"dimension": dims, **{name: np.array([runs[s.key]["seconds_per_trial"][name] for s in spec.settings])
@@ -404,8 +412,72 @@ def _timing_blocks(spec, runs, out, figures):
     fig = times_figure(table, "dimension", list(learners), xlabel="dimension (n. states x n. actions)",
                        ylabel="total computation time per trial (s)", title="Figure 3: computation time")
     figures["fig3"] = fig
+    timing = runs[spec.settings[0].key]["timing"]
+    loads = ", ".join(f"{when} {' / '.join(f'{v:.2f}' for v in timing[when])}" for when in ("before", "after"))
     return [write_figure(fig, out, "fig3", "Figure 3 (ours): mean total time of one trial's queries and updates, "
-                         "batched as our runs are.", table)]
+                         "batched as our runs are (log axes).", table),
+            Paragraph(f"The timing runs ran alone, one after the other in a fresh process "
+                      f"({timing['cpus']} CPUs), before any other run: load average (1 / 5 / 15 min) {loads}, "
+                      f"{timing['seconds']:.1f} s in all"
+                      + ("." if timing["computed"] else ", read back from the cache (the load of the run that made "
+                                                        "them)."))]
+
+
+def _time_settings(keys, n_trials, n_steps, seed):
+    """Mean total seconds per trial of every learner of the timing settings ``keys``, run one after the other.
+
+    Runs in the process that calls it, with nothing else: :func:`_run_timing` calls it in a
+    fresh one. Returns ``{key: {learner: seconds}}``.
+    """
+    out = {}
+    for setting in (s for s in _F3 if s.key in keys):
+        steps = setting.n_steps if n_steps is None else min(n_steps, setting.n_steps)
+        problem = get_domain(setting.domain)(rng=seed, **setting.params)
+        result = run_experiment(problem, _learners(setting.learners), n_trials=n_trials, n_steps=steps, seed=seed,
+                                progress=False)
+        out[setting.key] = {name: float(np.mean(r.time.sum(axis=1))) for name, r in result.records.items()}
+    return out
+
+
+_TIMING_CHILD = ("import pickle, sys; from gbs_theory.report.paper_figures import _time_settings; "
+                 "sys.stdout.buffer.write(pickle.dumps(_time_settings(*pickle.loads(sys.stdin.buffer.read()))))")
+
+
+def _timed_alone(keys, n_trials, n_steps, seed):
+    """:func:`_time_settings` in a fresh Python process, with the load average before and after it."""
+    before = os.getloadavg()
+    tic = time.perf_counter()
+    child = subprocess.run([sys.executable, "-c", _TIMING_CHILD], input=pickle.dumps((keys, n_trials, n_steps, seed)),
+                           capture_output=True, check=False)
+    if child.returncode != 0:
+        raise RuntimeError(f"the timing runs of Figure 3 failed:\n{child.stderr.decode(errors='replace')}")
+    return {"seconds_per_trial": pickle.loads(child.stdout), "before": before, "after": os.getloadavg(),
+            "seconds": time.perf_counter() - tic, "cpus": os.cpu_count()}
+
+
+def _run_timing(settings, n_trials, n_steps, seed, cache, stages):
+    """Run Figure 3's timing settings among ``settings`` alone (module notes); the runs and the other settings.
+
+    Returns ``(runs, others)``: ``runs[key]`` as :func:`_run_setting` gives it (no summaries)
+    plus ``"timing"`` (load averages, seconds, CPUs, whether computed now), and the settings
+    still to run. The stage is added to ``stages``.
+    """
+    timing = [s for s in settings if s in _F3]
+    if not timing:
+        return {}, settings
+    trials = min(n_trials, FIG3_TRIALS)
+    keys = [s.key for s in timing]
+    start, hits = time.perf_counter(), len(cache.hits)
+    params = {"settings": keys, "n_trials": trials, "n_steps": n_steps, "seed": seed}
+    result = cache.get_or_compute("timing", params, lambda: _timed_alone(keys, trials, n_steps, seed))
+    computed = len(cache.hits) == hits
+    stages.append({"stage": "runs timing (alone, fresh process)", "seconds": time.perf_counter() - start,
+                   "cache": "computed" if computed else "read back"})
+    info = {k: result[k] for k in ("before", "after", "seconds", "cpus")} | {"computed": computed}
+    runs = {s.key: {"summaries": {}, "seconds_per_trial": result["seconds_per_trial"][s.key], "n_problems": 1,
+                    "n_trials": trials, "n_steps": s.n_steps if n_steps is None else min(n_steps, s.n_steps),
+                    "timing": info} for s in timing}
+    return runs, [s for s in settings if s not in _F3]
 
 
 def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, seed=0, use_cache=True, only=None,
@@ -452,7 +524,7 @@ def build_figures(out="figures", *, n_trials=200, n_problems=10, n_steps=None, s
     wanted = [f for f in PAPER_FIGURES if only is None or f.number in {str(o) for o in only}]
     figures, stages = {}, []
     settings = list({s.key: s for f in wanted for s in f.settings}.values())
-    runs = {}
+    runs, settings = _run_timing(settings, n_trials, n_steps, seed, cache, stages)
     bar = progress_bar(len(settings), "figures", "setting", progress)
     for setting in settings:
         bar.set_postfix_str(setting.key)
