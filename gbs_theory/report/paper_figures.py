@@ -368,8 +368,8 @@ def _figure_section(spec, runs, out, figures):
             table = {"t": next(iter(summaries.values())).steps,
                      **{label: getattr(sm, field) for label, sm in summaries.items()}}
             name = f"fig{spec.number}{panel.label}{suffix}"
-            fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric] + (f": {what}" if what else ""),
-                                styles=_STYLES, title=f"{heading}: {panel.title}")
+            fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric], styles=_STYLES,
+                                title=f"{heading}: {panel.title}" + (f"\n{what}" if what else ""))
             figures[name] = fig
             blocks.append(write_figure(
                 fig, out, name, f"{heading} (ours): {panel.title}{f', {what}' if what else ''}, mean of "
@@ -458,7 +458,8 @@ def _timed_alone(keys, n_trials, n_steps, seed):
 def _run_timing(settings, n_trials, n_steps, seed, cache, stages):
     """Run Figure 3's timing settings among ``settings`` alone (module notes); the runs and the other settings.
 
-    Returns ``(runs, others)``: ``runs[key]`` as :func:`_run_setting` gives it (no summaries)
+    Returns ``(runs, others)``: ``runs[key]`` as :func:`_run_setting` gives it (no summaries;
+    ``learner_seconds``, the summed time of each learner's trials, and ``trials_computed``)
     plus ``"timing"`` (load averages, seconds, CPUs, whether computed now), and the settings
     still to run. The stage is added to ``stages``.
     """
@@ -474,9 +475,13 @@ def _run_timing(settings, n_trials, n_steps, seed, cache, stages):
     stages.append({"stage": "runs timing (alone, fresh process)", "seconds": time.perf_counter() - start,
                    "cache": "computed" if computed else "read back"})
     info = {k: result[k] for k in ("before", "after", "seconds", "cpus")} | {"computed": computed}
-    runs = {s.key: {"summaries": {}, "seconds_per_trial": result["seconds_per_trial"][s.key], "n_problems": 1,
-                    "n_trials": trials, "n_steps": s.n_steps if n_steps is None else min(n_steps, s.n_steps),
-                    "timing": info} for s in timing}
+    runs = {}
+    for s in timing:
+        seconds = result["seconds_per_trial"][s.key]
+        runs[s.key] = {"summaries": {}, "seconds_per_trial": seconds, "n_problems": 1, "n_trials": trials,
+                       "n_steps": s.n_steps if n_steps is None else min(n_steps, s.n_steps), "timing": info,
+                       "learner_seconds": {name: sec * trials for name, sec in seconds.items()},
+                       "trials_computed": {name: trials if computed else 0 for name in seconds}}
     return runs, [s for s in settings if s not in _F3]
 
 
