@@ -150,9 +150,16 @@ def _pair(setting, letter_acc, letter_vl, name, paper_acc, paper_vl, gap):
 _RANDOM_GAP = ("our random MDPs are our reading of \"no particular structure\" (flat Dirichlet transitions, r* "
                "uniform in [-1, 1] on half the states), so only the order of magnitude can agree, and it is the "
                "norm's")
-_LARGE_GAP = ("the paper's prior MAP is already close to h* (its accuracy axis starts high), ours is not, so the "
-              "curves differ by the reward sample and prior (ours: gbs_theory.domains._rewards) as much as by the "
-              "metric")
+_LARGE_GAP = {
+    "puddle": "our prior MAP is far from h* (its accuracy at t = 0), the paper's close to it, so the curves differ by "
+              "the reward sample and prior (ours: gbs_theory.domains._rewards) before any choice of metric",
+    "trap": "a policy that misses the goal (r* pays there only) loses all of V* wherever it starts, however many "
+            "states it is right in, so a loss below 1 as the paper's needs a prior MAP that reaches the goal from "
+            "most states, which ours does not",
+    "driver": "averaged over the states our loss can be on the paper's scale; as a norm over the 16,875 states "
+              "it cannot",
+}
+"""Why each large domain's value loss differs from the paper's (Fig. 8(d)-(f))."""
 
 
 _F1 = _random(10, 5, _SMALL, 50)
@@ -192,9 +199,9 @@ PAPER_FIGURES = (
                 ("IQBC deteriorates more with the number of actions than GBS-IRL.",)),
     PaperFigure("8", "Puddle world, trap world, driver",
                 "200 trials, 100 queries; GBS-IRL and IQBC.", tuple(_F8.values()),
-                (*_pair(_F8["puddle"], "a", "d", "puddle world", (330, 400), (0, 2), _LARGE_GAP),
-                 *_pair(_F8["trap"], "b", "e", "trap world", (650, 900), (-0.2, 0.8), _LARGE_GAP),
-                 *_pair(_F8["driver"], "c", "f", "driver", (2000, 18000), (0, 30), _LARGE_GAP)),
+                (*_pair(_F8["puddle"], "a", "d", "puddle world", (330, 400), (0, 2), _LARGE_GAP["puddle"]),
+                 *_pair(_F8["trap"], "b", "e", "trap world", (650, 900), (-0.2, 0.8), _LARGE_GAP["trap"]),
+                 *_pair(_F8["driver"], "c", "f", "driver", (2000, 18000), (0, 30), _LARGE_GAP["driver"])),
                 ("The driver domain needs about 10 queries for GBS-IRL to single out h*, the trap world about 20.",)),
     PaperFigure("10", "Grid world: reward and action feedback, random sampling",
                 "19 x 10 grid world, 100 steps, each adding one random state-action or state-reward sample; value "
