@@ -22,11 +22,18 @@ Choices the paper leaves open, fixed here and stated on the page:
   (:mod:`gbs_theory.strategies.reward_queries`);
 * Figure 3 times 10 trials of 50 queries on one MDP of each size (it shows computation
   time, which needs no more), the total of a trial's step times, batched as our runs are.
+  The timing runs are made alone: in a fresh process, one after the other, before any other
+  run of the command, the load average printed before and after them
+  (:func:`_run_timing`); their result is cached whole, with the load of the run that made it.
 """
 
 import dataclasses
 import json
 import numbers
+import os
+import pickle
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -35,7 +42,7 @@ import numpy as np
 from .. import strategies
 from .._validation import check_scalar, fail
 from ..domains import get_domain
-from ..experiment import run_experiment
+from ..experiment import rescore, run_experiment
 from ..summary import summarize
 from .cache import Cache
 from .document import Paragraph, Section, Table, fmt
@@ -74,6 +81,10 @@ class Setting:
     n_steps : int
     reward_feedback : bool
         Whether some learner asks for rewards (``sigma = REWARD_SIGMA``).
+    task_params : dict or None
+        When r* is a shaped version of a task's reward (Fig. 11(b)): the domain parameters
+        of the task's own problems, whose r* the learners' policies are also scored under
+        (:func:`gbs_theory.experiment.rescore`).
     """
 
     key: str
@@ -83,17 +94,28 @@ class Setting:
     learners: tuple
     n_steps: int
     reward_feedback: bool = False
+    task_params: dict = None
 
 
 @dataclasses.dataclass(frozen=True)
 class Panel:
-    """A sub-figure: ``metric`` ("accuracy" or "value_loss") of every learner of one setting."""
+    """A sub-figure: ``metric`` ("accuracy" or "value_loss") of every learner of one setting.
+
+    ``axis`` is the range of the paper's y axis (its tick labels, the only numbers its text
+    gives); ``gap`` is why a value-loss panel of ours is off the paper's scale, the fixed part
+    of the sentence the page completes with the run's numbers (:func:`_gap_sentence`).
+    """
 
     label: str
     setting: str
     metric: str
     title: str
-    paper: str
+    axis: tuple
+    gap: str = ""
+
+    @property
+    def paper(self):
+        return f"axis {self.axis[0]:,g} .. {self.axis[1]:,g}"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,9 +143,24 @@ def _random(n_states, n_actions, learners, n_steps, n_problems=10):
                    n_problems, learners, n_steps)
 
 
-def _pair(setting, letter_acc, letter_vl, name, paper_acc, paper_vl):
+def _pair(setting, letter_acc, letter_vl, name, paper_acc, paper_vl, gap):
     return (Panel(letter_acc, setting.key, "accuracy", f"Policy accuracy ({name})", paper_acc),
-            Panel(letter_vl, setting.key, "value_loss", f"Value loss ({name})", paper_vl))
+            Panel(letter_vl, setting.key, "value_loss", f"Value loss ({name})", paper_vl, gap))
+
+
+_RANDOM_GAP = ("our random MDPs are our reading of \"no particular structure\" (flat Dirichlet transitions, r* "
+               "uniform in [-1, 1] on half the states), so only the order of magnitude can agree, and it is the "
+               "norm's")
+_LARGE_GAP = {
+    "puddle": "our prior MAP is far from h* (its accuracy at t = 0), the paper's close to it, so the curves differ by "
+              "the reward sample and prior (ours: gbs_theory.domains._rewards) before any choice of metric",
+    "trap": "a policy that misses the goal (r* pays there only) loses all of V* wherever it starts, however many "
+            "states it is right in, so a loss below 1 as the paper's needs a prior MAP that reaches the goal from "
+            "most states, which ours does not",
+    "driver": "averaged over the states our loss can be on the paper's scale; as a norm over the 16,875 states "
+              "it cannot",
+}
+"""Why each large domain's value loss differs from the paper's (Fig. 8(d)-(f))."""
 
 
 _F1 = _random(10, 5, _SMALL, 50)
@@ -133,50 +170,68 @@ _F8 = {name: Setting(name, name, {}, None, _LARGE, 100) for name in ("puddle", "
 _F10 = Setting("grid-random-feedback", "grid", {}, None, ("random actions", "random rewards",
                                                           "random actions and rewards"), 100, True)
 _F11 = {shaped: Setting(f"grid-{'dense' if shaped else 'sparse'}", "grid", {"shaped": shaped}, 10,
-                        ("active reward sampling", "GBS-IRL", "random reward sampling"), 100, True)
-        for shaped in (False, True)}
-_F3 = tuple(Setting(f"timing-{x}x{a}", "random", {"n_states": x, "n_actions": a}, None, _SMALL, FIG3_STEPS)
-            for x, a in ((10, 5), (10, 10), (50, 5), (50, 10), (100, 5), (100, 10)))
+                        ("active reward sampling", "GBS-IRL", "random reward sampling"), 100, True,
+                        {"shaped": False} if shaped else None)
+         for shaped in (False, True)}
+EMG_TIMED_DIMENSION = 500
+"""Figure 3 times EMG up to this dimension |X| x |A|: at 100 x 10 one EMG query re-solves an MDP of 100
+states for each of the 1,000 (cell, answer) pairs of each distinct posterior, about 17 s per query on
+this toolkit's 2-core reference machine, so 10 trials of 50 queries would take over two hours."""
+
+_F3 = tuple(Setting(f"timing-{x}x{a}", "random", {"n_states": x, "n_actions": a}, None,
+                    _SMALL if x * a <= EMG_TIMED_DIMENSION else _LARGE, FIG3_STEPS)
+            for x, a in ((10, 5), (10, 10), (50, 5), (50, 10), (100, 10)))
+"""Figure 3's sizes, one per dimension |X| x |A| (50 .. 1000), so each method is one line over the dimension;
+EMG up to :data:`EMG_TIMED_DIMENSION`."""
 
 PAPER_FIGURES = (
     PaperFigure("1", "Random MDPs, |X| = 10, |A| = 5",
                 "10 random MDPs, 200 trials each, 50 queries; GBS-IRL, IQBC and EMG; policy accuracy (a) and value "
-                "loss (b).", (_F1,), _pair(_F1, "a", "b", "10 x 5", "axis 5 .. 10", "axis 0 .. 12"),
+                "loss (b).", (_F1,), _pair(_F1, "a", "b", "10 x 5", (5, 10), (0, 12), _RANDOM_GAP),
                 ("GBS-IRL slightly outperforms the other two; the differences from IQBC are smaller than from "
                  "EMG.",)),
     PaperFigure("2", "Random MDPs, |X| = 10, |A| = 10",
                 "10 random MDPs, 200 trials each, 100 queries; GBS-IRL, IQBC and EMG.", (_F2,),
-                _pair(_F2, "a", "b", "10 x 10", "axis 2 .. 8", "axis 0 .. 16")),
+                _pair(_F2, "a", "b", "10 x 10", (2, 8), (0, 16), _RANDOM_GAP)),
     PaperFigure("3", "Computation time against problem dimension",
                 "Average total computation time of GBS-IRL, IQBC and EMG for problems of different dimensions "
-                f"|X| x |A| (ours: one random MDP per size, {FIG3_TRIALS} trials of {FIG3_STEPS} queries).", _F3, (),
+                f"|X| x |A| (ours: one random MDP per size, {FIG3_TRIALS} trials of {FIG3_STEPS} queries; EMG up to "
+                f"dimension {EMG_TIMED_DIMENSION}: at 100 x 10 one EMG query re-solves 1,000 MDPs per distinct posterior, "
+                "about 17 s on a 2-core machine, and 10 trials of 50 would take hours).", _F3, (),
                 ("Time axis 0 .. 1200 s over dimensions 10 .. 10^5; EMG is many times slower than the others, "
                  "growing with |X| x |A|.",), timing=True),
     PaperFigure("4", "Medium random MDPs, |X| in {50, 100}, |A| in {5, 10}",
                 "10 random MDPs per size, 200 trials each, 100 queries; GBS-IRL and IQBC.", tuple(_F4.values()),
-                (*_pair(_F4[50, 5], "a", "d", "50 x 5", "axis 15 .. 50", "axis -2 .. 14"),
-                 *_pair(_F4[100, 5], "b", "e", "100 x 5", "axis 50 .. 100", "axis -2 .. 10"),
-                 *_pair(_F4[50, 10], "c", "f", "50 x 10", "axis 20 .. 50", "axis -2 .. 10"),
-                 *_pair(_F4[100, 10], "g", "h", "100 x 10", "axis 30 .. 100", "axis -2 .. 10")),
+                (*_pair(_F4[50, 5], "a", "d", "50 x 5", (15, 50), (-2, 14), _RANDOM_GAP),
+                 *_pair(_F4[100, 5], "b", "e", "100 x 5", (50, 100), (-2, 10), _RANDOM_GAP),
+                 *_pair(_F4[50, 10], "c", "f", "50 x 10", (20, 50), (-2, 10), _RANDOM_GAP),
+                 *_pair(_F4[100, 10], "g", "h", "100 x 10", (30, 100), (-2, 10), _RANDOM_GAP)),
                 ("IQBC deteriorates more with the number of actions than GBS-IRL.",)),
     PaperFigure("8", "Puddle world, trap world, driver",
                 "200 trials, 100 queries; GBS-IRL and IQBC.", tuple(_F8.values()),
-                (*_pair(_F8["puddle"], "a", "d", "puddle world", "axis 330 .. 400", "axis 0 .. 2"),
-                 *_pair(_F8["trap"], "b", "e", "trap world", "axis 650 .. 900", "axis -0.2 .. 0.8"),
-                 *_pair(_F8["driver"], "c", "f", "driver", "axis 2,000 .. 18,000", "axis 0 .. 30")),
+                (*_pair(_F8["puddle"], "a", "d", "puddle world", (330, 400), (0, 2), _LARGE_GAP["puddle"]),
+                 *_pair(_F8["trap"], "b", "e", "trap world", (650, 900), (-0.2, 0.8), _LARGE_GAP["trap"]),
+                 *_pair(_F8["driver"], "c", "f", "driver", (2000, 18000), (0, 30), _LARGE_GAP["driver"])),
                 ("The driver domain needs about 10 queries for GBS-IRL to single out h*, the trap world about 20.",)),
     PaperFigure("10", "Grid world: reward and action feedback, random sampling",
                 "19 x 10 grid world, 100 steps, each adding one random state-action or state-reward sample; value "
                 f"loss (ours: reward noise sigma = {REWARD_SIGMA}).", (_F10,),
-                (Panel("", _F10.key, "value_loss", "Value loss with random feedback", "axis 0 .. 180"),),
+                (Panel("", _F10.key, "value_loss", "Value loss with random feedback", (0, 180),
+                       "averaged over the states no policy can lose more than the mean of V* (r* >= 0), far "
+                       "below the paper's axis, while the norm's scale is the paper's"),),
                 ("All three kinds of demonstration slowly improve the learner; action samples are generally more "
                  "informative.",)),
     PaperFigure("11", "Grid world: active reward queries, sparse against dense (shaped) reward",
                 "19 x 10 grid world, 100 queries: active reward sampling, GBS-IRL (action queries) and random "
                 f"reward sampling; (a) sparse r*, (b) shaped r* (ours: sigma = {REWARD_SIGMA}, trials of several "
                 "grids pooled, each with its own reward sample).", tuple(_F11.values()),
-                (Panel("a", _F11[False].key, "value_loss", "Value loss, sparse reward", "axis 2 .. 10"),
-                 Panel("b", _F11[True].key, "value_loss", "Value loss, shaped reward", "axis 0 .. 6")),
+                (Panel("a", _F11[False].key, "value_loss", "Value loss, sparse reward", (2, 10),
+                       "this is Figure 10's sparse grid, whose axis in the paper is 18 times higher, so the mean's "
+                       "scale fits here and the norm's there: the paper's two figures cannot both plot one size"),
+                 Panel("b", _F11[True].key, "value_loss", "Value loss, shaped reward", (0, 6),
+                       "under the shaped r* a loss is counted in the shaped reward's units (distances to the goal, "
+                       "discounted), under the task's sparse r* in Figure 11(a)'s, and the paper does not say which "
+                       "it scored")),
                 ("With the shaped reward convergence is extremely fast even with random sampling; with the sparse "
                  "one all methods do poorly, the active one slightly better.",)),
 )
@@ -221,13 +276,8 @@ def _plan(settings, protocol):
     plan = []
     for setting in settings:
         steps = setting.n_steps if protocol.n_steps is None else min(protocol.n_steps, setting.n_steps)
-        trials = min(protocol.n_trials, FIG3_TRIALS) if _is_timing(setting) else protocol.n_trials
-        plan.append((setting, trials, steps, protocol.n_problems if setting.n_problems else 1))
+        plan.append((setting, protocol.n_trials, steps, protocol.n_problems if setting.n_problems else 1))
     return plan
-
-
-def _is_timing(setting):
-    return setting.key.startswith("timing-")
 
 
 def _run_setting(setting, problems, n_trials, steps, seed, cache, execution, tracker):
@@ -241,21 +291,41 @@ def _run_setting(setting, problems, n_trials, steps, seed, cache, execution, tra
     folder = cache.directory("runs", {"setting": setting.key, "seed": seed})
     records = {name: [] for name in learners}
     computed = {name: 0 for name in learners}
-    where = {"n_jobs": 1, "client": None} if _is_timing(setting) else execution
     for i, problem in enumerate(problems):
         result = run_experiment(problem, learners, n_trials=n_trials, n_steps=steps, seed=seed, directory=folder,
                                 sigma=REWARD_SIGMA if setting.reward_feedback else None,
-                                progress=in_terminal(tracker.enabled), **where)
+                                progress=in_terminal(tracker.enabled), **execution)
         for name in learners:
             records[name].append(result.records[name])
             computed[name] += result.n_computed[name]
         tracker.finished(f"{setting.key} #{i + 1}", computed=any(result.n_computed.values()))
-    pooled = {name: summarize(np.concatenate([r.map_correct for r in rs]), np.concatenate([r.accuracy for r in rs]),
-                              np.concatenate([r.value_loss for r in rs])) for name, rs in records.items()}
+    pooled = _pooled(setting, records, lambda s, i: _problem(cache, s, i, seed))
     seconds = {name: float(np.mean(np.concatenate([r.time.sum(axis=1) for r in rs]))) for name, rs in records.items()}
     total = {name: float(sum(r.time.sum() for r in rs)) for name, rs in records.items()}
     return {"summaries": pooled, "seconds_per_trial": seconds, "n_problems": len(problems), "n_trials": n_trials,
             "n_steps": steps, "learner_seconds": total, "trials_computed": computed}
+
+
+def _pooled(setting, records, problem_of):
+    """The :class:`~gbs_theory.summary.Summary` of each learner, the trials of every instance together.
+
+    ``records[name][i]`` are the records on instance ``i``, ``problem_of(setting, i)`` its
+    problem. With ``setting.task_params`` the policies are also scored under the r* of the
+    task's instance ``i`` (the sparse grid of the same reward sample, for Fig. 11(b)).
+    """
+    def joined(rs, field):
+        return np.concatenate([getattr(r, field) for r in rs])
+
+    task = {name: {} for name in records}
+    if setting.task_params is not None:
+        other = dataclasses.replace(setting, params={**setting.params, **setting.task_params})
+        for name, rs in records.items():
+            scored = [rescore(r, problem_of(setting, i), problem_of(other, i).true_reward) for i, r in enumerate(rs)]
+            task[name] = {"task_value_loss": joined(scored, "value_loss"),
+                          "task_value_loss_l2": joined(scored, "value_loss_l2")}
+    return {name: summarize(joined(rs, "map_correct"), joined(rs, "accuracy"), joined(rs, "value_loss"),
+                            value_loss_l2=joined(rs, "value_loss_l2"), **task[name])
+            for name, rs in records.items()}
 
 
 SINGLED_OUT = 0.05
@@ -272,42 +342,90 @@ def _curve_numbers(summary, metric):
     return f"{fmt(y[0], 4)} -> {fmt(y[-1], 4)} (range {fmt(y.min(), 4)} .. {fmt(y.max(), 4)})"
 
 
+_LOSSES = (("value_loss", "", "mean over the states of V* - V^pi under r*"),
+           ("value_loss_l2", "-l2", "||V* - V^pi||_2 under r*"),
+           ("task_value_loss", "-task", "mean over the states of V* - V^pi under the task's sparse r*"),
+           ("task_value_loss_l2", "-task-l2", "||V* - V^pi||_2 under the task's sparse r*"))
+"""The value losses drawn for a value-loss panel: Summary field, file suffix, what it is (only those recorded)."""
+
+
+def _losses(summaries):
+    first = next(iter(summaries.values()))
+    return [entry for entry in _LOSSES if getattr(first, entry[0]) is not None]
+
+
+def _peak(summaries, field):
+    return max(float(np.max(getattr(sm, field))) for sm in summaries.values())
+
+
+_GAP = "Gap to the paper, "
+
+
+def _gap_sentence(panel, summaries, accuracy_panel):
+    """One sentence: how far our value losses are from the paper's axis, with the run's numbers, and why.
+
+    The peaks over steps and learners of every recorded loss, their ratios to the top of
+    the paper's axis, the mean accuracy of the MAP at ``t = 0`` beside the bottom of the
+    paper's accuracy axis (when the paper has an accuracy panel), then ``panel.gap``.
+    """
+    top = panel.axis[1]
+    sizes = {"value_loss": "averaged over the states", "value_loss_l2": "as ||V* - V^pi||_2",
+             "task_value_loss": "averaged over the states under the task's sparse r*",
+             "task_value_loss_l2": "as ||V* - V^pi||_2 under the task's sparse r*"}
+    peaks = [f"{fmt(_peak(summaries, field), 3)} {sizes[field]} (ratio {fmt(_peak(summaries, field) / top, 2)})"
+             for field, _, _ in _losses(summaries)]
+    told = ", ".join(peaks[:-1]) + (" and at " if len(peaks) > 1 else "") + peaks[-1]
+    start = ""
+    if accuracy_panel is not None:
+        acc0 = max(float(sm.accuracy[0]) for sm in summaries.values())
+        start = (f"; at t = 0 our MAP's policy is optimal in {fmt(acc0, 4)} states, where the paper's accuracy axis "
+                 f"starts at {accuracy_panel.axis[0]:,g}")
+    return f"ours peaks at {told}, where the paper's axis ends at {top:,g}{start}; why: {panel.gap}."
+
+
 def _figure_section(spec, runs, out, figures):
     """The page section of one paper figure: protocol, panels, and the paper's numbers beside ours."""
     blocks = [Paragraph(f"Protocol: {spec.protocol}")]
-    rows = []
+    rows, gaps = [], []
     if spec.timing:
-        learners = spec.settings[0].learners
-        dims = np.array([s.params["n_states"] * s.params["n_actions"] for s in spec.settings])
-        table = {"dimension": dims, **{name: np.array([runs[s.key]["seconds_per_trial"][name] for s in spec.settings])
-                                       for name in learners}}
-        fig = times_figure(table, "dimension", list(learners), xlabel="dimension (n. states x n. actions)",
-                           ylabel="total computation time per trial (s)", title="Figure 3: computation time")
-        name = "fig3"
-        figures[name] = fig
-        blocks.append(write_figure(fig, out, name, "Figure 3 (ours): mean total time of one trial's queries and "
-                                   "updates, batched as our runs are.", table))
+        blocks += _timing_blocks(spec, runs, out, figures)
         rows += [(f"{s.params['n_states']} x {s.params['n_actions']}", "(curve only)",
-                  ", ".join(f"{n} {runs[s.key]['seconds_per_trial'][n]:.3g} s" for n in learners))
+                  ", ".join(f"{n} {runs[s.key]['seconds_per_trial'][n]:.3g} s" for n in s.learners), "")
                  for s in spec.settings]
     for panel in spec.panels:
         run = runs[panel.setting]
         summaries = run["summaries"]
-        table = {"t": next(iter(summaries.values())).steps,
-                 **{label: getattr(sm, panel.metric) for label, sm in summaries.items()}}
-        name = f"fig{spec.number}{panel.label}"
-        fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric], styles=_STYLES,
-                            title=f"Figure {spec.number}{f'({panel.label})' if panel.label else ''}: {panel.title}")
-        figures[name] = fig
-        blocks.append(write_figure(
-            fig, out, name, f"Figure {spec.number}{f'({panel.label})' if panel.label else ''} (ours): "
-                            f"{panel.title}, mean of {run['n_trials']} trials x {run['n_problems']} instance(s).",
-            table))
-        rows += [(f"({panel.label}) {panel.title}" if panel.label else panel.title, panel.paper,
-                  "; ".join(f"{label}: {_curve_numbers(sm, panel.metric)}" for label, sm in summaries.items()))]
-    blocks.append(Table(("panel", "paper (text)", "ours"), rows,
+        fields = _losses(summaries) if panel.metric == "value_loss" else [(panel.metric, "", "")]
+        heading = f"Figure {spec.number}{f'({panel.label})' if panel.label else ''}"
+        for field, suffix, what in fields:
+            table = {"t": next(iter(summaries.values())).steps,
+                     **{label: getattr(sm, field) for label, sm in summaries.items()}}
+            name = f"fig{spec.number}{panel.label}{suffix}"
+            fig = curves_figure(table, "t", list(summaries), ylabel=_YLABEL[panel.metric], styles=_STYLES,
+                                title=f"{heading}: {panel.title}" + (f"\n{what}" if what else ""))
+            figures[name] = fig
+            blocks.append(write_figure(
+                fig, out, name, f"{heading} (ours): {panel.title}{f', {what}' if what else ''}, mean of "
+                                f"{run['n_trials']} trials x {run['n_problems']} instance(s).", table))
+        label = f"({panel.label}) {panel.title}" if panel.label else panel.title
+        numbers = {field: "; ".join(f"{name}: {_curve_numbers(sm, field)}" for name, sm in summaries.items())
+                   for field, _, _ in fields}
+        if panel.metric == "value_loss":
+            rows.append((label, panel.paper, numbers["value_loss"], numbers["value_loss_l2"]))
+            if "task_value_loss" in numbers:
+                rows.append((f"{label}, under the task's sparse r*", panel.paper, numbers["task_value_loss"],
+                             numbers["task_value_loss_l2"]))
+            paired = next((p for p in spec.panels if p.setting == panel.setting and p.metric == "accuracy"), None)
+            gaps.append(Paragraph(f"{_GAP}{label}: {_gap_sentence(panel, summaries, paired)}"))
+        else:
+            rows.append((label, panel.paper, numbers[panel.metric], ""))
+    blocks.append(Table(("panel", "paper (text)", "ours", "ours, ||V* - V^pi||_2"), rows,
                         caption="The paper's text gives only axis ranges and a few sentences, set here beside our "
-                                "curves' first and last values and ranges."))
+                                "curves' first and last values and ranges. It never defines its value loss: ours is "
+                                "the mean over the states of V* - V^pi (a uniform start distribution, comparable "
+                                "across sizes); the norm ||V* - V^pi||_2 is the size whose scale matches the "
+                                "paper's random-MDP and grid axes, so both are given."))
+    blocks += gaps
     singled = [(key, label, _first_step_below(sm, SINGLED_OUT))
                for key in dict.fromkeys(p.setting for p in spec.panels)
                for label, sm in runs[key]["summaries"].items()]
@@ -327,19 +445,115 @@ def _time_section(plan, runs, stages, protocol, execution):
         computed = sum(run["trials_computed"].values())
         rows.append((setting.key, f"{count} x {trials} x {steps}", f"{stage['seconds']:.1f}",
                      f"{computed} of {count * trials * len(run['learner_seconds'])}", learners))
-    total = sum(stage["seconds"] for stage in stages)
+    timing = [key for key, run in runs.items() if "timing" in run]
+    if timing:
+        info = runs[timing[0]]["timing"]
+        seconds = {}
+        for key in timing:
+            for name, sec in runs[key]["learner_seconds"].items():
+                seconds[name] = seconds.get(name, 0.0) + sec
+        trials = runs[timing[0]]["n_trials"]
+        timing_wall = info["seconds"] if info["computed"] else 0.0
+        rows.append((f"Figure 3 ({len(timing)} sizes, alone in a fresh process)",
+                     f"{len(timing)} x {trials} x {runs[timing[0]]['n_steps']}", f"{timing_wall:.1f}",
+                     f"{sum(sum(runs[k]['trials_computed'].values()) for k in timing)} of "
+                     f"{len(timing) * trials * len(seconds)}",
+                     ", ".join(f"{name} {fmt(sec, 3)} s" for name, sec in seconds.items())))
+    total = sum(stage["seconds"] for stage in stages) + (timing_wall if timing else 0.0)
     where = ("this process" if execution["client"] is None and execution["n_jobs"] == 1 else
              f"{execution['n_jobs']} local worker processes" if execution["client"] is None else
              "a Dask cluster")
     return Section("time", "Where the time goes", (
         Paragraph(f"Protocol {protocol.name}: {protocol.description}. Runs on {where} (Figure 3's timing runs "
-                  f"always in this process, alone); {total:.1f} s of wall time in the runs, "
+                  f"alone, in a fresh process, before the others); {total:.1f} s of wall time in the runs, "
                   f"{format_duration(total)}."),
         Table(("setting", "instances x trials x queries", "wall (s)", "trials computed", "learners' query and update "
                "time, summed over trials (s)"), rows,
               caption="Trials read back from the cache cost no wall time here; the learners' times are those "
                       "measured when each trial was computed."),
     ))
+
+
+def _timing_blocks(spec, runs, out, figures):
+    """Figure 3: the mean total time per trial of every learner against the problem's dimension, and the load."""
+    learners = spec.settings[0].learners
+    dims = np.array([s.params["n_states"] * s.params["n_actions"] for s in spec.settings])
+    table = {"dimension": dims, **{name: np.array([runs[s.key]["seconds_per_trial"].get(name, np.nan)
+                                                   for s in spec.settings]) for name in learners}}
+    fig = times_figure(table, "dimension", list(learners), xlabel="dimension (n. states x n. actions)",
+                       ylabel="total computation time per trial (s)", title="Figure 3: computation time")
+    figures["fig3"] = fig
+    timing = runs[spec.settings[0].key]["timing"]
+    loads = ", ".join(f"{when} {' / '.join(f'{v:.2f}' for v in timing[when])}" for when in ("before", "after"))
+    return [write_figure(fig, out, "fig3", "Figure 3 (ours): mean total time of one trial's queries and updates, "
+                         "batched as our runs are (log axes).", table),
+            Paragraph(f"The timing runs ran alone, one after the other in a fresh process "
+                      f"({timing['cpus']} CPUs), before any other run: load average (1 / 5 / 15 min) {loads}, "
+                      f"{timing['seconds']:.1f} s in all"
+                      + ("." if timing["computed"] else ", read back from the cache (the load of the run that made "
+                                                        "them)."))]
+
+
+def _time_settings(keys, n_trials, n_steps, seed):
+    """Mean total seconds per trial of every learner of the timing settings ``keys``, run one after the other.
+
+    Runs in the process that calls it, with nothing else: :func:`_run_timing` calls it in a
+    fresh one. Returns ``{key: {learner: seconds}}``.
+    """
+    out = {}
+    for setting in (s for s in _F3 if s.key in keys):
+        steps = setting.n_steps if n_steps is None else min(n_steps, setting.n_steps)
+        problem = get_domain(setting.domain)(rng=seed, **setting.params)
+        result = run_experiment(problem, _learners(setting.learners), n_trials=n_trials, n_steps=steps, seed=seed,
+                                progress=False)
+        out[setting.key] = {name: float(np.mean(r.time.sum(axis=1))) for name, r in result.records.items()}
+    return out
+
+
+_TIMING_CHILD = ("import pickle, sys; from gbs_theory.report.paper_figures import _time_settings; "
+                 "sys.stdout.buffer.write(pickle.dumps(_time_settings(*pickle.loads(sys.stdin.buffer.read()))))")
+
+
+def _timed_alone(keys, n_trials, n_steps, seed):
+    """:func:`_time_settings` in a fresh Python process, with the load average before and after it."""
+    before = os.getloadavg()
+    tic = time.perf_counter()
+    child = subprocess.run([sys.executable, "-c", _TIMING_CHILD], input=pickle.dumps((keys, n_trials, n_steps, seed)),
+                           capture_output=True, check=False)
+    if child.returncode != 0:
+        raise RuntimeError(f"the timing runs of Figure 3 failed:\n{child.stderr.decode(errors='replace')}")
+    return {"seconds_per_trial": pickle.loads(child.stdout), "before": before, "after": os.getloadavg(),
+            "seconds": time.perf_counter() - tic, "cpus": os.cpu_count()}
+
+
+def _run_timing(settings, n_trials, n_steps, seed, cache, stages):
+    """Run Figure 3's timing settings among ``settings`` alone (module notes); the runs and the other settings.
+
+    Returns ``(runs, others)``: ``runs[key]`` as :func:`_run_setting` gives it (no summaries;
+    ``learner_seconds``, the summed time of each learner's trials, and ``trials_computed``)
+    plus ``"timing"`` (load averages, seconds, CPUs, whether computed now), and the settings
+    still to run. The stage is added to ``stages``.
+    """
+    timing = [s for s in settings if s in _F3]
+    if not timing:
+        return {}, settings
+    trials = min(n_trials, FIG3_TRIALS)
+    keys = [s.key for s in timing]
+    start, hits = time.perf_counter(), len(cache.hits)
+    params = {"settings": keys, "n_trials": trials, "n_steps": n_steps, "seed": seed}
+    result = cache.get_or_compute("timing", params, lambda: _timed_alone(keys, trials, n_steps, seed))
+    computed = len(cache.hits) == hits
+    stages.append({"stage": "runs timing (alone, fresh process)", "seconds": time.perf_counter() - start,
+                   "cache": "computed" if computed else "read back"})
+    info = {k: result[k] for k in ("before", "after", "seconds", "cpus")} | {"computed": computed}
+    runs = {}
+    for s in timing:
+        seconds = result["seconds_per_trial"][s.key]
+        runs[s.key] = {"summaries": {}, "seconds_per_trial": seconds, "n_problems": 1, "n_trials": trials,
+                       "n_steps": s.n_steps if n_steps is None else min(n_steps, s.n_steps), "timing": info,
+                       "learner_seconds": {name: sec * trials for name, sec in seconds.items()},
+                       "trials_computed": {name: trials if computed else 0 for name in seconds}}
+    return runs, [s for s in settings if s not in _F3]
 
 
 def build_figures(out="figures", *, protocol="paper", n_trials=None, n_problems=None, n_steps=None, seed=0,
@@ -401,8 +615,14 @@ def build_figures(out="figures", *, protocol="paper", n_trials=None, n_problems=
     cache = Cache(cache_dir, enabled=use_cache)
     writable_folder(cache.root, "cache_dir", owner)
     wanted = [f for f in PAPER_FIGURES if only is None or f.number in {str(o) for o in only}]
-    plan = _plan(list({s.key: s for f in wanted for s in f.settings}.values()), chosen)
-    figures, stages, runs = {}, [], {}
+    figures, stages = {}, []
+    settings = list({s.key: s for f in wanted for s in f.settings}.values())
+    bar = progress_bar(1, "figures: Figure 3's timing runs, alone in a fresh process", "run",
+                       progress and any(s in _F3 for s in settings))
+    runs, settings = _run_timing(settings, chosen.n_trials, chosen.n_steps, seed, cache, stages)
+    bar.update()
+    bar.close()
+    plan = _plan(settings, chosen)
     start = time.perf_counter()
     bar = progress_bar(sum(count for *_, count in plan), "figures: problems", "problem", progress)
     problems = {}
@@ -447,7 +667,7 @@ def build_figures(out="figures", *, protocol="paper", n_trials=None, n_problems=
 
 
 def _summary_text(doc):
-    """The figures' comparison tables as plain text (what the command prints)."""
+    """The figures' comparison tables and gap sentences as plain text (what the command prints)."""
     lines = []
     for section in doc:
         if section.key == "metadata":
@@ -456,4 +676,6 @@ def _summary_text(doc):
         for block in section.blocks:
             if isinstance(block, Table):
                 lines += ["  " + " | ".join(row) for row in block.rows]
+            elif isinstance(block, Paragraph) and block.text.startswith(_GAP):
+                lines.append("  " + block.text)
     return "\n".join(lines)
