@@ -137,12 +137,16 @@ def test_durations_read_in_seconds_minutes_or_hours():
         ["0 s", "89 s", "1.5 min", "90.0 min", "1.5 h", "10.0 h"]
 
 
-def test_the_cost_model_weighs_emg_by_the_states_and_every_run_by_its_size():
-    gbs = estimate_cost(10, 5, 100, ["GBS-IRL"], 200, 50)
-    assert gbs == 200 * 50 * 10 * 5 * 100
-    assert estimate_cost(10, 5, 100, ["GBS-IRL", "IQBC"], 200, 50) == 2 * gbs
-    assert estimate_cost(20, 5, 100, ["GBS-IRL"], 200, 50) == 2 * gbs
-    assert estimate_cost(10, 5, 100, ["EMG"], 200, 50) > estimate_cost(10, 5, 100, ["GBS-IRL"], 200, 50)
+def test_the_cost_model_by_hand():
+    # every learner: 22 + 16 N |H| |A| / 1e6 microseconds per trial and query; 10 x 5, |H| = 100: 22.08
+    assert estimate_cost(10, 5, 100, ["GBS-IRL"], 200, 50) == pytest.approx(200 * 50 * 22.08)
+    assert estimate_cost(10, 5, 100, ["GBS-IRL", "IQBC"], 200, 50) == pytest.approx(2 * 200 * 50 * 22.08)
+    # EMG adds 200 + 22 (|X| |A|)^2 |H| / 1e6 = 200 + 22 * 0.25
+    assert estimate_cost(10, 5, 100, ["EMG"], 200, 50) == pytest.approx(200 * 50 * (22.08 + 205.5))
+    # active reward sampling adds 1 ms
+    assert estimate_cost(10, 5, 100, ["active reward sampling"], 1, 1) == pytest.approx(1_022.08)
+    # the cells, when given, replace the states in the shared term
+    assert estimate_cost(10, 5, 100, ["GBS-IRL"], 1, 1, n_cells=1000) == pytest.approx(22 + 16 * 1000 * 100 * 5 / 1e6)
     assert estimate_cost(10, 5, 100, ["GBS-IRL"], 200, 0) == estimate_cost(10, 5, 100, ["GBS-IRL"], 200, 1)
 
 

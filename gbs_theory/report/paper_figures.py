@@ -457,7 +457,7 @@ def _time_section(plan, runs, stages, protocol, execution):
         rows.append((f"Figure 3 ({len(timing)} sizes, alone in a fresh process)",
                      f"{len(timing)} x {trials} x {runs[timing[0]]['n_steps']}", f"{timing_wall:.1f}",
                      f"{sum(sum(runs[k]['trials_computed'].values()) for k in timing)} of "
-                     f"{len(timing) * trials * len(seconds)}",
+                     f"{sum(trials * len(runs[k]['learner_seconds']) for k in timing)}",
                      ", ".join(f"{name} {fmt(sec, 3)} s" for name, sec in seconds.items())))
     total = sum(stage["seconds"] for stage in stages) + (timing_wall if timing else 0.0)
     where = ("this process" if execution["client"] is None and execution["n_jobs"] == 1 else
@@ -635,7 +635,7 @@ def build_figures(out="figures", *, protocol="paper", n_trials=None, n_problems=
     stages.append({"stage": "problems", "seconds": time.perf_counter() - start,
                    "cache": "read back" if cache.hits else "computed"})
     weights = [estimate_cost(p.hypotheses.n_states, p.hypotheses.n_actions, p.hypotheses.n_hypotheses,
-                             setting.learners, trials, steps)
+                             setting.learners, trials, steps, n_cells=p.hypotheses.n_cells)
                for setting, trials, steps, _ in plan for p in problems[setting.key]]
     tracker = WorkProgress(weights, "figures: runs", enabled=progress)
     execution = {"n_jobs": n_jobs, "client": client}

@@ -56,8 +56,8 @@ def format_duration(seconds):
 
     Examples
     --------
-    >>> format_duration(42.4), format_duration(210), format_duration(4320)
-    ('42 s', '3.5 min', '1.2 h')
+    >>> format_duration(42.4), format_duration(210), format_duration(7200)
+    ('42 s', '3.5 min', '2.0 h')
     """
     if seconds < 90:
         return f"{seconds:.0f} s"

@@ -63,31 +63,46 @@ PROTOCOLS = {
 }
 """The named protocols, by name."""
 
-_EMG_WEIGHT = 4.0
-"""EMG's cost per query and state-action pair relative to GBS-IRL's per cell and hypothesis."""
+_PER_QUERY_US = {"EMG": (200.0, 22.0), "active reward sampling": (1_000.0, 0.0)}
+"""Microseconds per trial and query of a learner, ``a + b (|X| |A|)^2 |H| / 1e6``, beside the default
+``(22, 0)`` plus ``16 N |H| |A| / 1e6`` of every learner (:func:`estimate_cost`)."""
 
 
-def estimate_cost(n_states, n_actions, n_hypotheses, learners, n_trials, n_steps):
-    """A relative weight of one run: learners x trials x queries x the per-query cost of each learner.
+def estimate_cost(n_states, n_actions, n_hypotheses, learners, n_trials, n_steps, n_cells=None):
+    """A relative weight of one run: trials x queries x the per-query cost of each learner, in microseconds.
+
+    Fitted on the paper protocol (2 worker processes, 2 cores): every learner's query and
+    update costs about ``22 + 16 N |H| |A| / 1e6`` microseconds per trial (the action mass
+    of eq. 14 is a product of ``N |A|`` by ``|H|``); EMG adds ``200 + 22 (|X| |A|)^2 |H| / 1e6``
+    (one MDP per cell and answer), and active reward sampling about 1 ms (its expected
+    reward information, Section 4.2; 0.4 ms on the sparse grid, 2.1 ms on the shaped one).
+    Only ratios between runs matter; on the paper protocol's settings the measured time
+    over the model's ranges over a factor of about 3 (0.6 on the sparse grid to 3.6 on
+    Figure 10's), so the estimate of the time left is good to about that factor early on
+    and sharpens as runs finish.
 
     Parameters
     ----------
     n_states, n_actions, n_hypotheses : int
         The problem's ``|X|``, ``|A|`` and ``|H|``.
     learners : sequence of str
-        The learners' labels; ``"EMG"`` re-solves the MDP for each state and answer.
+        The learners' labels, as in the figures.
     n_trials, n_steps : int
+    n_cells : int, optional
+        The cells ``N`` of the partition (default ``|X|``).
 
     Returns
     -------
     float
-        Arbitrary units; only ratios between runs are meaningful.
 
     Examples
     --------
     >>> estimate_cost(10, 5, 100, ["GBS-IRL"], 200, 50) < estimate_cost(10, 5, 100, ["GBS-IRL", "EMG"], 200, 50)
     True
     """
-    base = n_states * n_actions * n_hypotheses
-    per_query = sum(base * (_EMG_WEIGHT * n_states if name == "EMG" else 1.0) for name in learners)
+    cells = n_states if n_cells is None else n_cells
+    shared = 22.0 + 16.0 * cells * n_hypotheses * n_actions / 1e6
+    size = (n_states * n_actions) ** 2 * n_hypotheses / 1e6
+    per_query = sum(shared + _PER_QUERY_US.get(name, (0.0, 0.0))[0] + _PER_QUERY_US.get(name, (0.0, 0.0))[1] * size
+                    for name in learners)
     return float(n_trials * max(n_steps, 1) * per_query)
