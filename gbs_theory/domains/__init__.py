@@ -2,7 +2,7 @@
 
 Each function takes ``rng`` (anything :func:`numpy.random.default_rng` accepts) and
 returns a :class:`~gbs_theory.problem.Problem` whose reward sample follows
-:func:`~gbs_theory.domains._rewards.sample_rewards` (500 rewards including r*, similar
+:func:`~gbs_theory.domains.sample_rewards` (500 rewards including r*, similar
 range and sparsity, prior proportional to sparsity) for the paper's domains:
 
 ========== ================================ ======== ======== ==============

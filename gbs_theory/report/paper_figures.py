@@ -153,7 +153,7 @@ _RANDOM_GAP = ("our random MDPs are our reading of \"no particular structure\" (
                "norm's")
 _LARGE_GAP = {
     "puddle": "our prior MAP is far from h* (its accuracy at t = 0), the paper's close to it, so the curves differ by "
-              "the reward sample and prior (ours: gbs_theory.domains._rewards) before any choice of metric",
+              "the reward sample and prior (ours: gbs_theory.domains.sample_rewards) before any choice of metric",
     "trap": "a policy that misses the goal (r* pays there only) loses all of V* wherever it starts, however many "
             "states it is right in, so a loss below 1 as the paper's needs a prior MAP that reaches the goal from "
             "most states, which ours does not",
