@@ -78,9 +78,11 @@ def load_line():
 class Extrapolated:
     """A baseline timed on samples of its input and extrapolated to the full size.
 
-    ``wall`` and ``cpu`` are the predictions at the full size of the model fitted to the
-    samples' minima, medians and maxima, in that order; ``basis`` says from what and by
-    what model, ``check`` how the model did on a size it was not fitted to.
+    ``wall`` and ``cpu`` are (low, median, high) at the full size: the median is the
+    prediction of the model fitted to the samples' medians; low and high scale it by the
+    widest relative spread (min / median, max / median) seen at any sample size. ``basis``
+    says from what and by what model, ``check`` how the model did on a size it was not
+    fitted to.
     """
 
     label: str
@@ -98,7 +100,7 @@ class Extrapolated:
         return float(self.cpu[1])
 
     def line(self, note=""):
-        """``label: wall median [min, max] s, CPU ... EXTRAPOLATED from ... by ...; check ...``."""
+        """``label: wall median [low, high] s, CPU ... EXTRAPOLATED to ... from ... by ...; check ...``."""
         return (f"{self.label}: wall {self.wall[1]:.3g} s [{self.wall[0]:.3g}, {self.wall[2]:.3g}], "
                 f"CPU {self.cpu[1]:.3g} s [{self.cpu[0]:.3g}, {self.cpu[2]:.3g}] EXTRAPOLATED {self.basis}; "
                 f"{self.check}{f' ({note})' if note else ''}")
@@ -114,9 +116,8 @@ def extrapolate(label, samples, full, unit, model="linear", check=None):
     ----------
     label : str
     samples : sequence of (float, Timing)
-        At least two distinct sizes ``n`` (in ``unit``) and the timing of the baseline at each.
-        The model is fitted by least squares, once to the minima, once to the medians and
-        once to the maxima of the repeats, for wall and for CPU time.
+        At least two distinct sizes ``n`` (in ``unit``) and the timing of the baseline at
+        each. The model is fitted by least squares to the medians, for wall and for CPU time.
     full : float
         The size to predict.
     unit : str
@@ -124,8 +125,8 @@ def extrapolate(label, samples, full, unit, model="linear", check=None):
     model : {"linear", "quadratic"}
         ``f(n) = n`` or ``f(n) = n^2``.
     check : (float, Timing), optional
-        A size not fitted to, timed: the prediction of the medians' fit there is printed
-        beside the measured medians.
+        A size not fitted to, timed: the model's prediction there is printed beside the
+        measured medians.
     """
     f, formula = _MODELS[model]
     sizes = np.array([n for n, _ in samples], dtype=float)
@@ -133,21 +134,25 @@ def extrapolate(label, samples, full, unit, model="linear", check=None):
         raise ValueError(f"extrapolate needs two distinct sample sizes, got {sizes.tolist()}")
 
     def fit(kind):
-        stats = np.array([[np.min(getattr(t, kind)), np.median(getattr(t, kind)), np.max(getattr(t, kind))]
-                          for _, t in samples])  # (samples, 3)
-        coef = [np.polyfit(f(sizes), stats[:, j], 1) for j in range(3)]
-        return lambda n: np.array([np.polyval(c, f(float(n))) for c in coef])
+        times = [getattr(t, kind) for _, t in samples]
+        medians = np.array([np.median(x) for x in times])
+        coef = np.polyfit(f(sizes), medians, 1)
+        low = min(x.min() / m for x, m in zip(times, medians))
+        high = max(x.max() / m for x, m in zip(times, medians))
+        predict = lambda n: float(np.polyval(coef, f(float(n))))  # noqa: E731
+        return predict, np.array([low, 1.0, high]) * predict(full)
 
-    wall, cpu = fit("wall"), fit("cpu")
+    wall_at, wall = fit("wall")
+    cpu_at, cpu = fit("cpu")
     repeats = sorted({t.wall.size for _, t in samples})
     basis = (f"to {full:.4g} {unit} from {', '.join(f'{n:.4g}' for n in sizes)} {unit} "
-             f"({'/'.join(map(str, repeats))} repeats each), {model} in {unit}: t = {formula} fitted to each statistic")
+             f"({'/'.join(map(str, repeats))} repeats each), {model} in {unit}: t = {formula} fitted to the medians")
     if check is None:
         checked = "not checked against a measured size"
     else:
         n, t = check
-        pw, pc = wall(n)[1], cpu(n)[1]
+        pw, pc = wall_at(n), cpu_at(n)
         checked = (f"check at {n:.4g} {unit} (not fitted): predicted CPU {pc:.3g} s, measured {t.median_cpu:.3g} s "
                    f"({100 * (pc / t.median_cpu - 1):+.0f}%); wall {pw:.3g} s vs {t.median_wall:.3g} s "
                    f"({100 * (pw / t.median_wall - 1):+.0f}%)")
-    return Extrapolated(label, wall(full), cpu(full), basis, checked)
+    return Extrapolated(label, wall, cpu, basis, checked)

@@ -1,36 +1,42 @@
 """Benchmark: the neighborliness, and k-neighbour graphs (k = 1, 2), against all-pairs scans.
 
 Run: ``python benchmarks/bench_neighborhood.py [--part neighborliness|graphs|all] [--repeats 3]
-[--sample 300] [--packed-sample 4000]``.
+[--scan-rows 200 400] [--scan-check 800] [--full-scan]``.
 
 Spaces: the driver domain (``gbs_theory.domains.driver.driver(rng=0)``, N = 16,875 cells,
-K = 500) and a synthetic space of the same number of states whose neighbouring cells look
-alike (threshold hypotheses on a 5 x 15 x 15 x 15 grid).
+K = 500, 5 actions) and a synthetic space of the same number of states whose neighbouring
+cells look alike (threshold hypotheses on a 5 x 15 x 15 x 15 grid).
 
-Neighborliness (the default part): ``neighborliness`` beside the quadratic path it
-replaced, kept below as the baseline (``old_neighborliness``: the 1-neighbour graph by
-hashing, with the library's kernels, then Prim's algorithm over all pairs with a per-word
-early exit and the bit-trick popcount), in this process, each repeated, with the median and
-the range of the wall and the CPU times. The load average is printed before and after: on a
-shared machine the wall time measures the other processes as much as the code, so the CPU
-time is the figure to compare.
+Every timing is the median [min, max] over ``--repeats`` runs of wall and process CPU time
+(all threads), code and baseline in this process, with the load average before and after;
+ratios are of the medians. On a shared machine the CPU ratio is the figure that counts.
 
-Graphs (``--part graphs``): the baseline is the all-pairs scan of the definition (numpy,
-one row of cells against all others at a time), run on a subsample of rows and
-extrapolated to the N (N - 1) / 2 pairs; a stronger baseline is our compiled all-pairs scan
-on bit-packed rows (``method="all_pairs"``), run on a subsample of cells and extrapolated
-quadratically. The script also counts the candidate pairs that plain block hashing with
-k + 1 blocks would verify, the blow-up the cost model avoids.
+Neighborliness (the default part): ``neighborliness`` (target on the driver: under 2 s)
+beside the quadratic path it replaced, kept below as the baseline (``old_neighborliness``:
+the 1-neighbour graph by hashing, with the library's kernels, then Prim's algorithm over
+all pairs with a per-word early exit and the bit-trick popcount), both at full size; the
+two values must agree.
+
+Graphs (``--part graphs``): ``neighbor_graph(hs, k)`` (hashing) against two baselines.
+(1) Our compiled all-pairs scan on bit-packed rows (``method="all_pairs"``), at full size;
+the edge counts must agree. (2) The all-pairs scan of the definition in numpy (one row of
+cells against all later cells at a time; one scan gives the distances, hence the edges for
+every k, and its time is compared with each k's). At full size it takes minutes per space
+(``--full-scan``, one run, its edge counts checked); by default it is EXTRAPOLATED: run on
+``--scan-rows`` rows drawn at random (``--repeats`` runs each), its time fitted as
+``a + b x`` in x = the pairs compared (row i compares N - 1 - i pairs), predicted at
+x = N (N - 1) / 2 and checked against a run on ``--scan-check`` rows not fitted to. The
+script also counts the candidate pairs that plain block hashing with k + 1 blocks would
+verify, the blow-up the cost model avoids.
 """
 
 import argparse
-import os
-import resource
 import time
 import tracemalloc
 
 import numba as nb
 import numpy as np
+from _timing import extrapolate, load_line, ratio_line, timed
 
 from gbs_theory.hypotheses import HypothesisSpace
 from gbs_theory.neighborhood import (
@@ -41,6 +47,8 @@ from gbs_theory.neighborhood import (
     neighbor_graph,
     neighborliness,
 )
+
+TARGETS = {"driver": 2.0}  # seconds, for neighborliness
 
 # ---------------------------------------------------------------------------------------
 # The baseline: the neighborliness as computed before the threshold scan
@@ -127,6 +135,7 @@ def lookalike_space(rng=0, n_hypotheses=500, n_lanes=5, n_slots=15):
 
 
 def spaces():
+    """The benchmark's hypothesis spaces by name: the driver domain (when available) and the look-alike one."""
     out = {}
     try:
         from gbs_theory.domains.driver import driver
@@ -140,8 +149,8 @@ def spaces():
     return out
 
 
-def all_pairs_scan(hs, k, rows):
-    """The definition, for the given rows against every cell: pairs (i, j > i) within distance k.
+def all_pairs_scan(hs, ks, rows):
+    """The definition, for the given rows against every later cell: ``{k: pairs (i, j > i) within distance k}``.
 
     Each cell's optimal sets are coded as one small integer per hypothesis (uint8 for up to
     8 actions), so a row of the scan is one vectorised comparison of N x K bytes.
@@ -149,10 +158,11 @@ def all_pairs_scan(hs, k, rows):
     sets = hs.optimal_sets()
     dtype = np.uint8 if sets.shape[2] <= 8 else np.int64
     codes = np.ascontiguousarray((sets * (1 << np.arange(sets.shape[2]))).sum(axis=2).T.astype(dtype))  # (N, K)
-    found = 0
+    found = dict.fromkeys(ks, 0)
     for i in rows:
         d = (codes[i + 1:] != codes[i]).sum(axis=1)
-        found += int((d <= k).sum())
+        for k in ks:
+            found[k] += int((d <= k).sum())
     return found
 
 
@@ -168,94 +178,96 @@ def block_candidates(hs, k):
     return total
 
 
-def cpu_time():
-    usage = resource.getrusage(resource.RUSAGE_SELF)
-    return usage.ru_utime + usage.ru_stime
+def bench_neighborliness(name, hs, repeats):
+    print(f"neighborliness; {load_line()}")
+    old = timed("old path (hashing at k = 1, then Prim on all pairs)", lambda: old_neighborliness(hs), repeats)
+    new = timed("neighborliness (threshold scan from a sampled bound)", lambda: neighborliness(hs), repeats)
+    if old.result != new.result:
+        raise SystemExit(f"the two paths disagree: {old.result} against {new.result}")
+    target = TARGETS.get(name)
+    note = "" if target is None else f"target {target:g} s: {'met' if new.median_cpu < target else 'NOT met'} (CPU)"
+    print(f"  value {new.result} by both paths, full size")
+    print(f"  {new.line(note)}")
+    print(f"  {old.line()}")
+    print(f"  {ratio_line(new, old)}")
+    print(f"  {load_line()}")
 
 
-def timed(fn, trace=True):
-    """``(result, wall seconds, CPU seconds, peak traced bytes or None)`` of ``fn()``."""
-    if trace:
-        tracemalloc.start()
-    t, c = time.perf_counter(), cpu_time()
-    out = fn()
-    elapsed, cpu = time.perf_counter() - t, cpu_time() - c
-    peak = tracemalloc.get_traced_memory()[1] if trace else None
-    if trace:
-        tracemalloc.stop()
-    return out, elapsed, cpu, peak
+def traced_peak(fn):
+    """Peak bytes traced by tracemalloc during ``fn()`` (numpy allocations; not numba's)."""
+    tracemalloc.start()
+    fn()
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak
 
 
-def load():
-    one, five, _ = os.getloadavg()
-    return f"load average {one:.1f} (1 min), {five:.1f} (5 min) on {os.cpu_count()} cores"
+def numpy_scan(hs, args, rng):
+    """The numpy all-pairs scan: a Timing at full size, or an Extrapolated from row samples; and its counts."""
+    N, ks = hs.n_cells, (1, 2)
+    if args.full_scan:
+        scan = timed("numpy all-pairs scan (all rows)", lambda: all_pairs_scan(hs, ks, range(N)), 1)
+        return scan, scan.result
+
+    def sample(n_rows):
+        rows = np.sort(rng.choice(N, size=min(n_rows, N), replace=False))
+        t = timed(f"numpy scan on {rows.size} rows", lambda: all_pairs_scan(hs, ks, rows), args.repeats)
+        return float(np.sum(N - 1 - rows)), t
+
+    fitted = [sample(n) for n in args.scan_rows]
+    check = sample(args.scan_check)
+    scan = extrapolate(f"numpy all-pairs scan (rows {', '.join(map(str, args.scan_rows))}; check {args.scan_check})",
+                       fitted, N * (N - 1) / 2, "pairs compared", "linear", check)
+    return scan, None
 
 
-def repeated(fn, repeats):
-    """``(results, wall seconds, CPU seconds)`` of ``repeats`` calls of ``fn()``."""
-    runs = [timed(fn, trace=False) for _ in range(repeats)]
-    return [r[0] for r in runs], np.array([r[1] for r in runs]), np.array([r[2] for r in runs])
-
-
-def spread(times):
-    return f"{np.median(times):6.2f} s [{times.min():.2f}, {times.max():.2f}]"
-
-
-def bench_neighborliness(hs, repeats):
-    warm = lookalike_space(n_hypotheses=40, n_slots=4)
-    old_neighborliness(warm), neighborliness(warm)  # compile the kernels outside the timings
-    print(f"neighborliness, {repeats} repeats, median [min, max]; {load()}")
-    old, old_wall, old_cpu = repeated(lambda: old_neighborliness(hs), repeats)
-    new, new_wall, new_cpu = repeated(lambda: neighborliness(hs), repeats)
-    if len(set(old + new)) != 1:
-        raise SystemExit(f"the two paths disagree: {old} against {new}")
-    print(f"  value {new[0]} by both paths")
-    print(f"  old (hashing at k = 1, then Prim on all pairs): wall {spread(old_wall)}, CPU {spread(old_cpu)}")
-    print(f"  new (threshold scan from a sampled bound):      wall {spread(new_wall)}, CPU {spread(new_cpu)}")
-    print(f"  old / new: CPU {np.median(old_cpu) / np.median(new_cpu):.1f}x, "
-          f"wall {np.median(old_wall) / np.median(new_wall):.1f}x (the CPU ratio is the one to trust under load)")
-    print(f"  {load()}")
-
-
-def bench_graphs(name, hs, args, rng):
-    N = hs.n_cells
-    rows = np.sort(rng.choice(N, size=min(args.sample, N), replace=False))
-    cells = np.sort(rng.choice(N, size=min(args.packed_sample, N), replace=False))
-    subspace = HypothesisSpace.from_optimal_sets(hs.optimal_sets()[:, cells, :])
+def bench_graphs(hs, args, rng):
+    print(f"graphs; {load_line()}")
+    scan, scan_counts = numpy_scan(hs, args, rng)
+    print(f"  {scan.line('one scan gives the edges of every k')}")
     for k in (1, 2):
-        graph, t_fast, c_fast, peak = timed(lambda k=k: neighbor_graph(hs, k))
-        _, t_scan, c_scan, _ = timed(lambda k=k: all_pairs_scan(hs, k, rows))
-        # Row i of the scan compares N - 1 - i pairs; scale by the pairs actually compared.
-        scale = (N * (N - 1) / 2) / float(np.sum(N - 1 - rows))
-        _, t_packed, c_packed, _ = timed(lambda k=k: neighbor_graph(subspace, k, method="all_pairs"))
-        packed_scale = (N / subspace.n_cells) ** 2
-        print(f"k = {k}: hashing wall {t_fast:5.2f} s, CPU {c_fast:5.2f} s (peak {peak / 2**20:4.0f} MiB "
-              f"traced), {graph.number_of_edges()} edges; plain {k + 1}-block hashing would verify "
-              f"{block_candidates(hs, k):.3g} candidate pairs")
-        print(f"       numpy all-pairs scan wall {t_scan * scale:6.1f} s, CPU {c_scan * scale:6.1f} s "
-              f"(from {rows.size} rows): {t_scan * scale / t_fast:5.1f}x wall, {c_scan * scale / c_fast:5.1f}x CPU")
-        print(f"       compiled bit-packed all-pairs wall {t_packed * packed_scale:6.1f} s, CPU "
-              f"{c_packed * packed_scale:6.1f} s (from {subspace.n_cells} cells): "
-              f"{t_packed * packed_scale / t_fast:5.1f}x wall, {c_packed * packed_scale / c_fast:5.1f}x CPU")
+        fast = timed(f"neighbor_graph(hs, {k}) (hashing)", lambda k=k: neighbor_graph(hs, k), args.repeats)
+        packed = timed(f"neighbor_graph(hs, {k}, method='all_pairs') (compiled, bit-packed)",
+                       lambda k=k: neighbor_graph(hs, k, method="all_pairs"), args.repeats)
+        edges = fast.result.number_of_edges()
+        if packed.result.number_of_edges() != edges or (scan_counts is not None and scan_counts[k] != edges):
+            raise SystemExit(f"k = {k}: the edge counts disagree: hashing {edges}, all pairs "
+                             f"{packed.result.number_of_edges()}, numpy scan {scan_counts and scan_counts[k]}")
+        peak = traced_peak(lambda k=k: neighbor_graph(hs, k))
+        print(f"  k = {k}: {edges} edges (the same by every full-size method); hashing's peak traced memory "
+              f"{peak / 2**20:.0f} MiB; plain {k + 1}-block hashing would verify {block_candidates(hs, k):.3g} "
+              f"candidate pairs")
+        print(f"    {fast.line()}")
+        print(f"    {packed.line('full size')}")
+        print(f"    {ratio_line(fast, packed)}")
+        print(f"    {ratio_line(fast, scan)}")
+    print(f"  {load_line()}")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--part", choices=["neighborliness", "graphs", "all"], default="neighborliness")
-    parser.add_argument("--repeats", type=int, default=3, help="timed runs of each neighborliness path")
-    parser.add_argument("--sample", type=int, default=300, help="rows of the numpy all-pairs scan actually run")
-    parser.add_argument("--packed-sample", type=int, default=4000, help="cells of the compiled all-pairs scan")
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs of each path")
+    parser.add_argument("--scan-rows", type=int, nargs="+", default=[200, 400],
+                        help="row samples the numpy scan's time is fitted to (at least two sizes)")
+    parser.add_argument("--scan-check", type=int, default=800, help="rows of the run that checks the fit")
+    parser.add_argument("--full-scan", action="store_true", help="run the numpy scan on all rows (minutes)")
     args = parser.parse_args()
-    print(load())
-    warm = lookalike_space(n_hypotheses=40, n_slots=4)
-    neighbor_graph(warm, 1), neighbor_graph(warm, 2)  # compile the kernels outside the timings
+    if len(set(args.scan_rows)) < 2:
+        parser.error(f"--scan-rows needs at least two distinct sizes; got {args.scan_rows}")
+    print(load_line())
+    warm = lookalike_space(n_hypotheses=40, n_slots=4)  # compile the kernels outside the timings
+    old_neighborliness(warm), neighborliness(warm)
+    for k in (1, 2):
+        neighbor_graph(warm, k), neighbor_graph(warm, k, method="all_pairs")
     rng = np.random.default_rng(0)
     for name, hs in spaces().items():
         print(f"\n== {name}: N = {hs.n_cells} cells, K = {hs.n_hypotheses} hypotheses, A = {hs.n_actions}")
         if args.part in ("neighborliness", "all"):
-            bench_neighborliness(hs, args.repeats)
+            bench_neighborliness(name, hs, args.repeats)
         if args.part in ("graphs", "all"):
-            bench_graphs(name, hs, args, rng)
+            bench_graphs(hs, args, rng)
+    print(f"\n{load_line()}")
 
 
 if __name__ == "__main__":
