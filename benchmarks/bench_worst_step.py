@@ -13,15 +13,16 @@ Three tables:
   actions, grown until one solve takes longer than ``--cap`` seconds; the largest size
   that finished is reported.
 
-Times are wall-clock on whatever else the machine runs; the load is printed first.
+There is no baseline: these are the exact rates, and the times are those of one solve
+each (wall clock, on whatever else the machine runs; the load average is printed before
+and after).
 """
 
 import argparse
-import os
-import time
 import warnings
 
 import numpy as np
+from _timing import load_line, timed
 
 from gbs_theory import GBS, IQBC, HypothesisSpace, NoiseModel
 from gbs_theory.bounds import epsilon, rate_lambda
@@ -67,13 +68,12 @@ def scaling(cap, m):
         best = None
         for n in (4, 6, 8, 12, 16, 24, 32, 48, 64):
             hs = random_space(n, n, m, rng=n)
-            start = time.perf_counter()
             try:
-                worst_step(hs, noise, 0, strategy, time_limit=cap)
+                run = timed(f"{label}, m={m}: N=K={n}", lambda: worst_step(hs, noise, 0, strategy, time_limit=cap), 1)
             except InvalidInputError:
                 break
-            took = time.perf_counter() - start
-            print(f"    {label}, m={m}: N=K={n} in {took:.1f} s", flush=True)
+            took = run.median_wall
+            print(f"    {run.line()}", flush=True)
             if took > cap:
                 break
             best = n
@@ -86,7 +86,7 @@ def main():
     parser.add_argument("--cap", type=float, default=60.0)
     parser.add_argument("--skip-scaling", action="store_true")
     args = parser.parse_args()
-    print(f"load average {os.getloadavg()}, {os.cpu_count()} cores")
+    print(load_line())
     print("Chain world (beta* = 0.1, betahat = 0.2):")
     for n in args.chain:
         pr = chain_world(n, rng=0, beta_star=0.1, beta_hat=0.2)
@@ -100,6 +100,7 @@ def main():
         print("Scaling (random Assumption-1 spaces, N = K):")
         for m in (2, 3):
             scaling(args.cap, m)
+    print(load_line())
 
 
 if __name__ == "__main__":
