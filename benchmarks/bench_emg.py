@@ -28,22 +28,11 @@ import os
 import sys
 from pathlib import Path
 
-
-def _limit_blas(argv):
-    """Set the BLAS thread count of ``--blas-threads`` (default 1) in the environment, before numpy loads."""
-    n = "1"
-    for i, a in enumerate(argv):
-        if a.startswith("--blas-threads="):
-            n = a.split("=", 1)[1]
-        elif a == "--blas-threads" and i + 1 < len(argv):
-            n = argv[i + 1]
-    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ[var] = n
-
+from _blas import limit_blas
 
 if __name__ == "__main__":
     # before numpy's BLAS starts its threads
-    _limit_blas(sys.argv)
+    limit_blas(sys.argv)
 
 import numpy as np  # noqa: E402
 from _timing import Timing, load_line, ratio_line, timed  # noqa: E402

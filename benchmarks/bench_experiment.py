@@ -1,7 +1,7 @@
 """Benchmark: Monte-Carlo runs batched over trials, against a straightforward per-trial loop.
 
 Run: ``python benchmarks/bench_experiment.py [--trials 200] [--repeats 3] [--driver-baseline-trials 2 4]
-[--driver-check 8] [--full-driver-baseline] [--n-jobs 1]``.
+[--driver-check 8] [--full-driver-baseline] [--n-jobs 1] [--blas-threads 1]``.
 
 Measured, in one process, on two targets:
 
@@ -27,19 +27,29 @@ trials n (every trial does the same kind of work; a is the binding), predicted a
 Every timing is the median [min, max] over ``--repeats`` runs of wall and process CPU time
 (all threads; with ``--n-jobs`` > 1 the workers' CPU time is not counted), with the load
 average before and after; ratios are of the medians. On a shared machine the CPU ratio is
-the figure that counts.
+the figure that counts. BLAS runs single-threaded (``--blas-threads``, see ``_blas.py``):
+with its default threads the per-trial loop's CPU time, on a loaded machine, came out about
+twice its share of the wall time.
 """
 
 import argparse
+import os
+import sys
 
-import numpy as np
-from _timing import extrapolate, load_line, ratio_line, timed
+from _blas import limit_blas
 
-from gbs_theory.belief import Belief
-from gbs_theory.domains import driver, random_mdp
-from gbs_theory.experiment import run_experiment
-from gbs_theory.expert import NoisyExpert
-from gbs_theory.strategies import EMG, GBS, IQBC
+if __name__ == "__main__":
+    # before numpy's BLAS starts its threads
+    limit_blas(sys.argv)
+
+import numpy as np  # noqa: E402
+from _timing import extrapolate, load_line, ratio_line, timed  # noqa: E402
+
+from gbs_theory.belief import Belief  # noqa: E402
+from gbs_theory.domains import driver, random_mdp  # noqa: E402
+from gbs_theory.experiment import run_experiment  # noqa: E402
+from gbs_theory.expert import NoisyExpert  # noqa: E402
+from gbs_theory.strategies import EMG, GBS, IQBC  # noqa: E402
 
 
 def per_trial_loop(problem, strategies, n_trials, n_steps, seed=0):
@@ -97,6 +107,7 @@ def main(argv=None):
     parser.add_argument("--full-driver-baseline", action="store_true",
                         help="run the driver's baseline on all --trials (about 10 minutes)")
     parser.add_argument("--n-jobs", type=int, default=1)
+    parser.add_argument("--blas-threads", type=int, default=1, help="set before numpy starts (default 1)")
     args = parser.parse_args(argv)
     if not args.full_driver_baseline and len(set(args.driver_baseline_trials)) < 2:
         parser.error(f"--driver-baseline-trials needs at least two distinct counts; got {args.driver_baseline_trials}")
@@ -105,7 +116,7 @@ def main(argv=None):
     for problem, strategies in ((drv, [GBS(), IQBC()]), (small, [EMG()])):  # compile the kernels
         run_experiment(problem, strategies, n_trials=2, n_steps=2, progress=False)
         per_trial_loop(problem, strategies, 1, 2)
-    print(load_line())
+    print(f"{load_line()}; BLAS threads {os.environ.get('OPENBLAS_NUM_THREADS', 'default')}")
     sample, check = (None, None) if args.full_driver_baseline else (args.driver_baseline_trials, args.driver_check)
     compare("driver, GBS + IQBC", drv, [GBS(), IQBC()], 100, 30, args, sample, check)
     compare("random 10 x 5, EMG", small, [EMG()], 50, 60, args)
