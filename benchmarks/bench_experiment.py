@@ -28,8 +28,8 @@ Every timing is the median [min, max] over ``--repeats`` runs of wall and proces
 (all threads; with ``--n-jobs`` > 1 the workers' CPU time is not counted), with the load
 average before and after; ratios are of the medians. On a shared machine the CPU ratio is
 the figure that counts. BLAS runs single-threaded (``--blas-threads``, see ``_blas.py``):
-with its default threads the per-trial loop's CPU time, on a loaded machine, came out about
-twice its share of the wall time.
+with its default threads, on a loaded machine, the CPU times of both sides came out 15-30%
+higher (its idle threads spin).
 """
 
 import argparse
