@@ -1,7 +1,7 @@
 """Benchmark: the neighborliness, and k-neighbour graphs (k = 1, 2), against all-pairs scans.
 
 Run: ``python benchmarks/bench_neighborhood.py [--part neighborliness|graphs|all] [--repeats 3]
-[--scan-rows 200 400] [--scan-check 800] [--full-scan]``.
+[--scan-rows 200 400 [--scan-check 800]]``.
 
 Spaces: the driver domain (``gbs_theory.domains.driver.driver(rng=0)``, N = 16,875 cells,
 K = 500, 5 actions) and a synthetic space of the same number of states whose neighbouring
@@ -21,13 +21,13 @@ Graphs (``--part graphs``): ``neighbor_graph(hs, k)`` (hashing) against two base
 (1) Our compiled all-pairs scan on bit-packed rows (``method="all_pairs"``), at full size;
 the edge counts must agree. (2) The all-pairs scan of the definition in numpy (one row of
 cells against all later cells at a time; one scan gives the distances, hence the edges for
-every k, and its time is compared with each k's). At full size it takes minutes per space
-(``--full-scan``, one run, its edge counts checked); by default it is EXTRAPOLATED: run on
-``--scan-rows`` rows drawn at random (``--repeats`` runs each), its time fitted as
-``a + b x`` in x = the pairs compared (row i compares N - 1 - i pairs), predicted at
-x = N (N - 1) / 2 and checked against a run on ``--scan-check`` rows not fitted to. The
-script also counts the candidate pairs that plain block hashing with k + 1 blocks would
-verify, the blow-up the cost model avoids.
+every k, and its time is compared with each k's) runs at full size too, once (about a
+minute of CPU per space; its edge counts are checked). With ``--scan-rows`` it is
+EXTRAPOLATED instead: run on that many rows drawn at random (``--repeats`` runs each), its
+time fitted as ``a + b x`` in x = the pairs compared (row i compares N - 1 - i pairs),
+predicted at x = N (N - 1) / 2 and checked against a run on ``--scan-check`` rows not
+fitted to. The script also counts the candidate pairs that plain block hashing with k + 1
+blocks would verify, the blow-up the cost model avoids.
 """
 
 import argparse
@@ -205,7 +205,7 @@ def traced_peak(fn):
 def numpy_scan(hs, args, rng):
     """The numpy all-pairs scan: a Timing at full size, or an Extrapolated from row samples; and its counts."""
     N, ks = hs.n_cells, (1, 2)
-    if args.full_scan:
+    if args.scan_rows is None:
         scan = timed("numpy all-pairs scan (all rows)", lambda: all_pairs_scan(hs, ks, range(N)), 1)
         return scan, scan.result
 
@@ -248,12 +248,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--part", choices=["neighborliness", "graphs", "all"], default="neighborliness")
     parser.add_argument("--repeats", type=int, default=3, help="timed runs of each path")
-    parser.add_argument("--scan-rows", type=int, nargs="+", default=[200, 400],
-                        help="row samples the numpy scan's time is fitted to (at least two sizes)")
+    parser.add_argument("--scan-rows", type=int, nargs="+", default=None,
+                        help="extrapolate the numpy scan from these row samples (at least two sizes)")
     parser.add_argument("--scan-check", type=int, default=800, help="rows of the run that checks the fit")
-    parser.add_argument("--full-scan", action="store_true", help="run the numpy scan on all rows (minutes)")
     args = parser.parse_args()
-    if len(set(args.scan_rows)) < 2:
+    if args.scan_rows is not None and len(set(args.scan_rows)) < 2:
         parser.error(f"--scan-rows needs at least two distinct sizes; got {args.scan_rows}")
     print(load_line())
     warm = lookalike_space(n_hypotheses=40, n_slots=4)  # compile the kernels outside the timings
