@@ -95,6 +95,10 @@ class Cache:
         self.hits = []
         self.misses = []
 
+    def contains(self, kind, params):
+        """Whether :meth:`get_or_compute` would read ``(kind, params)`` back instead of computing it."""
+        return self.enabled and (self.root / kind / f"{cache_key(kind, params)}.pkl").exists()
+
     def get_or_compute(self, kind, params, compute):
         """``compute()``'s result, read from disk when a previous call stored it under the same key."""
         path = self.root / kind / f"{cache_key(kind, params)}.pkl"

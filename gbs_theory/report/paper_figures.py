@@ -265,10 +265,52 @@ class FiguresResult:
     timings: dict
 
 
-def _problem(cache, setting, index, seed):
-    params = {"domain": setting.domain, "params": setting.params, "index": index, "seed": seed}
+def _problem_params(setting, index, seed):
+    return {"domain": setting.domain, "params": setting.params, "index": index, "seed": seed}
+
+
+def _build_problem(setting, index, seed):
     rng = [seed, index] if setting.n_problems else seed
-    return cache.get_or_compute("problem", params, lambda: get_domain(setting.domain)(rng=rng, **setting.params))
+    return get_domain(setting.domain)(rng=rng, **setting.params)
+
+
+def _problem(cache, setting, index, seed):
+    return cache.get_or_compute("problem", _problem_params(setting, index, seed),
+                                lambda: _build_problem(setting, index, seed))
+
+
+def _problems(cache, plan, seed, execution, bar):
+    """The instances of every setting of ``plan``, ``{key: [Problem, ...]}``, built by the workers when there are.
+
+    The ones the cache holds are read back; the others are built by ``execution``'s worker
+    processes or Dask cluster (each from its own seed, so the same as built here) and stored.
+    """
+    wanted = [(setting, i) for setting, _, _, count in plan for i in range(count)]
+    missing = [(s, i) for s, i in wanted if not cache.contains("problem", _problem_params(s, i, seed))]
+    built = {}
+    if len(missing) > 1 and (execution["client"] is not None or execution["n_jobs"] > 1):
+        if execution["client"] is not None:
+            from dask.distributed import as_completed
+
+            client = execution["client"]
+            futures = {client.submit(_build_problem, s, i, seed, pure=False): (s.key, i) for s, i in missing}
+            results = ((futures[f], f.result()) for f in as_completed(futures, loop=client.loop))
+        else:
+            from joblib import Parallel, delayed
+
+            results = zip([(s.key, i) for s, i in missing], Parallel(n_jobs=execution["n_jobs"], return_as="generator")(
+                delayed(_build_problem)(s, i, seed) for s, i in missing))
+        for key, problem in results:
+            built[key] = problem
+            bar.update()
+    problems = {setting.key: [] for setting, *_ in plan}
+    for setting, i in wanted:
+        done = (setting.key, i) in built
+        problems[setting.key].append(cache.get_or_compute("problem", _problem_params(setting, i, seed), (
+            (lambda p=built.get((setting.key, i)): p) if done else (lambda s=setting, k=i: _build_problem(s, k, seed)))))
+        if not done:
+            bar.update()
+    return problems
 
 
 def _plan(settings, protocol):
@@ -624,13 +666,9 @@ def build_figures(out="figures", *, protocol="paper", n_trials=None, n_problems=
     bar.close()
     plan = _plan(settings, chosen)
     start = time.perf_counter()
+    execution = {"n_jobs": n_jobs, "client": client}
     bar = progress_bar(sum(count for *_, count in plan), "figures: problems", "problem", progress)
-    problems = {}
-    for setting, _, _, count in plan:
-        problems[setting.key] = []
-        for i in range(count):
-            problems[setting.key].append(_problem(cache, setting, i, seed))
-            bar.update()
+    problems = _problems(cache, plan, seed, execution, bar)
     bar.close()
     stages.append({"stage": "problems", "seconds": time.perf_counter() - start,
                    "cache": "read back" if cache.hits else "computed"})
@@ -638,7 +676,6 @@ def build_figures(out="figures", *, protocol="paper", n_trials=None, n_problems=
                              setting.learners, trials, steps, n_cells=p.hypotheses.n_cells)
                for setting, trials, steps, _ in plan for p in problems[setting.key]]
     tracker = WorkProgress(weights, "figures: runs", enabled=progress)
-    execution = {"n_jobs": n_jobs, "client": client}
     run_stages = []
     for setting, trials, steps, _ in plan:
         start = time.perf_counter()
