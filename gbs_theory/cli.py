@@ -259,11 +259,11 @@ def build_parser():
                          help="random MDPs per size (default: the protocol's; the paper's is 10)")
     parallel = figures.add_mutually_exclusive_group()
     parallel.add_argument("--jobs", type=_positive, default=1, metavar="N",
-                          help="local worker processes for the trials (default 1)")
+                          help="local worker processes that build the problems and run the trials (default 1)")
     parallel.add_argument("--scheduler", type=_scheduler, default=None, metavar="ADDRESS",
-                          help="run the trials on the Dask cluster whose scheduler is at ADDRESS (e.g. "
-                               "tcp://host:8786; needs the dask extra); finished batches come back here and are "
-                               "stored in the cache, so a rerun resumes")
+                          help="build the problems and run the trials on the Dask cluster whose scheduler is at "
+                               "ADDRESS (e.g. tcp://host:8786; needs the dask extra); finished batches come back "
+                               "here and are stored in the cache, so a rerun resumes")
     figures.add_argument("--only", type=_figure, nargs="+", default=None, metavar="FIGURE",
                          help=f"regenerate only these figures, among {', '.join(f.number for f in PAPER_FIGURES)} (e.g. 1 3 8)")
     figures.set_defaults(func=_figures)
