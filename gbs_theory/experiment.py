@@ -49,6 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._parallel import parallel_calls
 from ._rng import spawn
 from ._validation import check_array, check_finite, check_indices, check_scalar, fail
 from .belief import TIE_ATOL, Beliefs
@@ -649,29 +650,10 @@ def _execute(setup, tasks, n_jobs, client, progress):
     from tqdm import tqdm
 
     bar = tqdm(total=len(tasks), disable=not progress, desc="batches")
-    names = [t[0] for t in tasks]
-    if client is not None:
-        from dask.distributed import as_completed
-
-        setup_future = client.scatter(setup, broadcast=True)
-        futures = {client.submit(_run_task, setup_future, s, a, b, pure=False): n for n, s, a, b in tasks}
-        for future in as_completed(futures, loop=client.loop):
-            start, stop, arrays = future.result()
-            bar.update()
-            yield futures[future], start, stop, arrays
-    elif n_jobs == 1 or len(tasks) <= 1:
-        for name, s, a, b in tasks:
-            _, _, arrays = _run_task(setup, s, a, b)
-            bar.update()
-            yield name, a, b, arrays
-    else:
-        from joblib import Parallel, delayed
-
-        parallel = Parallel(n_jobs=n_jobs, return_as="generator")
-        for name, (start, stop, arrays) in zip(names, parallel(delayed(_run_task)(setup, s, a, b)
-                                                               for _, s, a, b in tasks)):
-            bar.update()
-            yield name, start, stop, arrays
+    calls = [(s, a, b) for _, s, a, b in tasks]
+    for j, (start, stop, arrays) in parallel_calls(_run_task, calls, n_jobs=n_jobs, client=client, common=(setup,)):
+        bar.update()
+        yield tasks[j][0], start, stop, arrays
     bar.close()
 
 

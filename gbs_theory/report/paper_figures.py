@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import strategies
+from .._parallel import parallel_calls
 from .._validation import check_scalar, fail
 from ..domains import get_domain
 from ..experiment import rescore, run_experiment
@@ -288,28 +289,16 @@ def _problems(cache, plan, seed, execution, bar):
     wanted = [(setting, i) for setting, _, _, count in plan for i in range(count)]
     missing = [(s, i) for s, i in wanted if not cache.contains("problem", _problem_params(s, i, seed))]
     built = {}
-    if len(missing) > 1 and (execution["client"] is not None or execution["n_jobs"] > 1):
-        if execution["client"] is not None:
-            from dask.distributed import as_completed
-
-            client = execution["client"]
-            futures = {client.submit(_build_problem, s, i, seed, pure=False): (s.key, i) for s, i in missing}
-            results = ((futures[f], f.result()) for f in as_completed(futures, loop=client.loop))
-        else:
-            from joblib import Parallel, delayed
-
-            results = zip([(s.key, i) for s, i in missing], Parallel(n_jobs=execution["n_jobs"], return_as="generator")(
-                delayed(_build_problem)(s, i, seed) for s, i in missing))
-        for key, problem in results:
-            built[key] = problem
-            bar.update()
+    for j, problem in parallel_calls(_build_problem, [(s, i, seed) for s, i in missing], **execution):
+        s, i = missing[j]
+        built[s.key, i] = cache.get_or_compute("problem", _problem_params(s, i, seed), lambda: problem)
+        bar.update()
     problems = {setting.key: [] for setting, *_ in plan}
     for setting, i in wanted:
-        done = (setting.key, i) in built
-        problems[setting.key].append(cache.get_or_compute("problem", _problem_params(setting, i, seed), (
-            (lambda p=built.get((setting.key, i)): p) if done else (lambda s=setting, k=i: _build_problem(s, k, seed)))))
-        if not done:
+        if (setting.key, i) not in built:
+            built[setting.key, i] = _problem(cache, setting, i, seed)
             bar.update()
+        problems[setting.key].append(built[setting.key, i])
     return problems
 
 
