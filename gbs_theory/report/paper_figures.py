@@ -21,7 +21,8 @@ Choices the paper leaves open, fixed here and stated on the page:
   sample would show where its goal falls in that order rather than how the rule does
   (:mod:`gbs_theory.strategies.reward_queries`);
 * Figure 3 times 10 trials of 50 queries on one MDP of each size (it shows computation
-  time, which needs no more), the total of a trial's step times, batched as our runs are.
+  time, which needs no more), the total of a trial's step times, batched as our runs are;
+  EMG up to ``EMG_TIMED_DIMENSION``.
   The timing runs are made alone: in a fresh process, one after the other, before any other
   run of the command, the load average printed before and after them
   (:func:`_run_timing`); their result is cached whole, with the load of the run that made it.
@@ -314,9 +315,9 @@ def _plan(settings, protocol):
 def _run_setting(setting, problems, n_trials, steps, seed, cache, execution, tracker):
     """Pooled summaries per learner (trials of every instance together) and mean total time per trial.
 
-    ``execution`` is ``{"n_jobs": ..., "client": ...}`` for :func:`run_experiment` (timing
-    settings always run in this process, alone); ``tracker`` a :class:`WorkProgress` told
-    of each instance as it finishes.
+    ``execution`` is ``{"n_jobs": ..., "client": ...}`` for :func:`run_experiment` (Figure 3's
+    timing settings do not come here: :func:`_run_timing` runs them alone); ``tracker`` a
+    :class:`WorkProgress` told of each instance as it finishes.
     """
     learners = _learners(setting.learners)
     folder = cache.directory("runs", {"setting": setting.key, "seed": seed})
