@@ -103,6 +103,8 @@ def estimate_cost(n_states, n_actions, n_hypotheses, learners, n_trials, n_steps
     cells = n_states if n_cells is None else n_cells
     shared = 22.0 + 16.0 * cells * n_hypotheses * n_actions / 1e6
     size = (n_states * n_actions) ** 2 * n_hypotheses / 1e6
-    per_query = sum(shared + _PER_QUERY_US.get(name, (0.0, 0.0))[0] + _PER_QUERY_US.get(name, (0.0, 0.0))[1] * size
-                    for name in learners)
+    per_query = 0.0
+    for name in learners:
+        fixed, per_size = _PER_QUERY_US.get(name, (0.0, 0.0))
+        per_query += shared + fixed + per_size * size
     return float(n_trials * max(n_steps, 1) * per_query)
